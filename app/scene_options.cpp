@@ -25,6 +25,52 @@ T PickByName(const std::string& flag, const std::string& value,
   throw std::invalid_argument(flag + ": '" + value + "' is not one of " + names);
 }
 
+// The light flags over the scene's light. A light switched to point or spot keeps the look of
+// the scene's directional one at the camera target unless told otherwise: placed along the light
+// direction as far from the target as the camera, with intensity d^2 (irradiance 1 there), aimed
+// at the target.
+void ApplyLightOptions(const SceneOptions& o, Scene& scene) {
+  Lighting& light = scene.light;
+  if (o.light_dir) {
+    const glm::vec3 l = ParseVec3("--light-dir", *o.light_dir);
+    if (glm::length(l) < 1e-6f) throw std::invalid_argument("--light-dir: the zero vector has no direction");
+    light.direction = glm::normalize(l);
+  }
+  const LightType before = light.type;
+  if (o.light_type) {
+    light.type = PickByName<LightType>("--light", *o.light_type,
+                                       {{"directional", LightType::kDirectional},
+                                        {"point", LightType::kPoint},
+                                        {"spot", LightType::kSpot}});
+  }
+  const glm::vec3 target = o.light_target ? ParseVec3("--light-target", *o.light_target) : scene.camera.target;
+  if (o.light_pos) {
+    light.position = ParseVec3("--light-pos", *o.light_pos);
+  } else if (before == LightType::kDirectional && light.type != LightType::kDirectional) {
+    light.position = target + light.direction * glm::length(scene.camera.eye - scene.camera.target);
+  }
+  const bool became_punctual = before == LightType::kDirectional && light.type != LightType::kDirectional;
+  if (o.light_intensity) {
+    light.intensity = *o.light_intensity;
+  } else if (became_punctual) {
+    const glm::vec3 d = light.position - target;
+    light.intensity = glm::dot(d, d);
+  }
+  if (o.light_range) light.range = *o.light_range;
+  if (light.type == LightType::kSpot && (o.light_target || o.light_pos || became_punctual)) {
+    if (glm::length(target - light.position) < 1e-6f) {
+      throw std::invalid_argument("--light-target: the spot light is at its target and has no axis");
+    }
+    light.spot_axis = glm::normalize(target - light.position);
+  }
+  if (o.spot_inner) light.inner_cone_degrees = *o.spot_inner;
+  if (o.spot_outer) light.outer_cone_degrees = *o.spot_outer;
+  if (light.inner_cone_degrees > light.outer_cone_degrees) {
+    throw std::invalid_argument("--spot-inner (" + std::to_string(light.inner_cone_degrees) +
+                                ") exceeds --spot-outer (" + std::to_string(light.outer_cone_degrees) + ")");
+  }
+}
+
 }  // namespace
 
 void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_scene) {
@@ -39,6 +85,20 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--camera-target", o.camera_target, "point the camera looks at x,y,z");
   c.add_option("--fov", o.fov, "vertical field of view in degrees")->check(CLI::Range(1.0f, 179.0f));
   c.add_option("--light-dir", o.light_dir, "direction towards the light x,y,z");
+  c.add_option("--light", o.light_type, "light type: directional|point|spot (glTF KHR_lights_punctual)");
+  c.add_option("--light-pos", o.light_pos, "point/spot light position x,y,z (default: along the light direction, "
+                                           "as far from the camera target as the camera)");
+  c.add_option("--light-target", o.light_target, "point a spot light aims at x,y,z (default: the camera target)");
+  c.add_option("--light-intensity", o.light_intensity,
+               "point/spot intensity: colour x intensity / d^2 (default: d^2 to the camera target)")
+      ->check(CLI::Range(0.0f, 1e9f));
+  c.add_option("--light-range", o.light_range, "point/spot range, falloff to 0 there (0: unlimited)")
+      ->check(CLI::Range(0.0f, 1e9f));
+  c.add_option("--spot-inner", o.spot_inner, "spot inner cone half-angle in degrees")->check(CLI::Range(0.0f, 89.0f));
+  c.add_option("--spot-outer", o.spot_outer, "spot outer cone half-angle in degrees")->check(CLI::Range(0.0f, 89.0f));
+  c.add_option("--anisotropy", o.anisotropy, "anisotropic filtering of albedo and normal maps: max samples 1-16 "
+                                             "(1: trilinear)")
+      ->check(CLI::Range(1, 16));
   c.add_option("--aov", o.aov, "buffer to write: color|depth|normal|uv")->capture_default_str();
   c.add_option("--mesh", o.mesh, "OBJ or glTF (.gltf/.glb, with its baseColor and normal textures) mesh file to render instead of the scene's objects");
   c.add_option("--albedo", o.albedo, "albedo (base colour) texture, sRGB");
@@ -76,11 +136,7 @@ Scene BuildScene(const SceneOptions& o) {
   if (glm::length(scene.camera.eye - scene.camera.target) < 1e-6f) {
     throw std::invalid_argument("--camera-eye and --camera-target are the same point");
   }
-  if (o.light_dir) {
-    const glm::vec3 l = ParseVec3("--light-dir", *o.light_dir);
-    if (glm::length(l) < 1e-6f) throw std::invalid_argument("--light-dir: the zero vector has no direction");
-    scene.light.direction = glm::normalize(l);
-  }
+  ApplyLightOptions(o, scene);
   if (o.mesh) {
     // Every mesh of the file, shaded with the scene's first material and parameters; a glTF file's
     // own baseColor and normal textures replace the scene's (none: white, flat), OBJ keeps them.
@@ -100,6 +156,7 @@ Scene BuildScene(const SceneOptions& o) {
         object.material.albedo = meshes[i].albedo;
         object.material.normal = meshes[i].normal;
         object.material.normal_cube.reset();
+        ApplyFileMaterial(meshes[i], object.material.params);
       }
       scene.objects.push_back(std::move(object));
     }
@@ -146,6 +203,7 @@ Scene BuildScene(const SceneOptions& o) {
                                   std::to_string(p.max_layers) + ")");
     }
     if (o.refine_steps) p.refine_steps = *o.refine_steps;
+    if (o.anisotropy) p.max_anisotropy = *o.anisotropy;
     if (o.self_shadow) {
       p.self_shadow = PickByName<ShadowMode>("--self-shadow", *o.self_shadow,
                                              {{"none", ShadowMode::kNone}, {"hard", ShadowMode::kHard},

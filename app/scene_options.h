@@ -20,6 +20,9 @@ struct SceneOptions {
   std::optional<int> width, height;
   int threads = 0;
   std::optional<std::string> camera_eye, camera_target, light_dir;
+  std::optional<std::string> light_type, light_pos, light_target;
+  std::optional<float> light_intensity, light_range, spot_inner, spot_outer;
+  std::optional<int> anisotropy;
   std::optional<float> fov;
   std::string aov = "color";
   std::optional<std::string> mesh, albedo, normal_map, height_map;

@@ -33,6 +33,11 @@ void PrepareForShading(Mesh& mesh) {
   if (mesh.HasUvs() && !mesh.HasTangents()) ComputeMikkTSpaceTangents(mesh);
 }
 
+void ApplyFileMaterial(const FileMesh& mesh, SurfaceParams& params) {
+  params.albedo_factor = mesh.base_color_factor;
+  params.normal_scale = mesh.normal_scale;
+}
+
 std::vector<FileMesh> LoadMeshFile(const std::string& path) {
   if (!IsMeshFilePath(path)) {
     throw std::invalid_argument("mesh '" + path + "': expected an .obj, .gltf or .glb file");
@@ -40,7 +45,7 @@ std::vector<FileMesh> LoadMeshFile(const std::string& path) {
   if (LowerExtension(path) == ".obj") {
     Mesh mesh = LoadObj(path);
     PrepareForShading(mesh);
-    return {{std::make_shared<Mesh>(std::move(mesh)), nullptr, nullptr}};
+    return {{std::make_shared<Mesh>(std::move(mesh)), nullptr, nullptr, glm::vec4(1.0f), 1.0f}};
   }
   GltfScene gltf = LoadGltf(path);
   // Each image becomes one texture, shared by every mesh whose material uses it.
@@ -62,7 +67,8 @@ std::vector<FileMesh> LoadMeshFile(const std::string& path) {
     const GltfMaterialRefs& material = gltf.materials[i];
     out.push_back({std::make_shared<Mesh>(std::move(gltf.meshes[i])),
                    image(material.base_color_image, ColorSpace::kSrgb),
-                   image(material.normal_image, ColorSpace::kLinear)});
+                   image(material.normal_image, ColorSpace::kLinear), material.base_color_factor,
+                   material.normal_scale});
   }
   return out;
 }

@@ -2,7 +2,7 @@
 // its own material brings — glTF baseColor (sRGB) and normal (linear; glTF normal maps are
 // OpenGL-style, green = +Y, knurl's convention) — with normals (angle-weighted) and MikkTSpace
 // tangents generated where the file has none, as glTF 2.0 asks. Tangents a file supplies are used
-// as given. Not applied: glTF's baseColorFactor and normalTexture.scale.
+// as given. glTF's baseColorFactor and normalTexture.scale come along for the material.
 #pragma once
 
 #include <memory>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "techniques/mesh.h"
+#include "techniques/surface_params.h"
 #include "techniques/texture.h"
 
 namespace knurl {
@@ -17,7 +18,12 @@ namespace knurl {
 struct FileMesh {
   std::shared_ptr<const Mesh> mesh;
   std::shared_ptr<const Texture> albedo, normal;  // null when the file brings none (OBJ: always)
+  glm::vec4 base_color_factor{1.0f};  // glTF: multiplies the albedo (or white when there is none)
+  float normal_scale = 1.0f;          // glTF normalTexture.scale: multiplies the normal's x and y
 };
+
+// The file material's constants (baseColorFactor, normal scale) into a surface's parameters.
+void ApplyFileMaterial(const FileMesh& mesh, SurfaceParams& params);
 
 // ".obj", ".gltf" or ".glb", whatever the case of the letters.
 bool IsMeshFilePath(const std::string& path);

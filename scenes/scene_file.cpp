@@ -279,9 +279,28 @@ CameraSettings ReadCamera(const Node& node) {
 }
 
 Lighting ReadLight(const Node& node) {
-  node.ExpectObject({"direction", "color", "ambient", "specular", "shininess"});
+  node.ExpectObject({"type", "direction", "position", "target", "intensity", "range", "inner_cone", "outer_cone",
+                     "color", "ambient", "specular", "shininess"});
   Lighting light;
+  ReadIf(node, "type", light.type, [](const Node& n) {
+    return n.Choice<LightType>("a light type", {{"directional", LightType::kDirectional},
+                                               {"point", LightType::kPoint},
+                                               {"spot", LightType::kSpot}});
+  });
   ReadIf(node, "direction", light.direction, [](const Node& n) { return n.Direction(); });
+  ReadIf(node, "position", light.position, [](const Node& n) { return n.Vec3(); });
+  ReadIf(node, "intensity", light.intensity, [](const Node& n) { return n.Number(0.0f, 1e9f); });
+  ReadIf(node, "range", light.range, [](const Node& n) { return n.Number(0.0f, 1e9f); });
+  ReadIf(node, "inner_cone", light.inner_cone_degrees, [](const Node& n) { return n.Number(0.0f, 89.0f); });
+  ReadIf(node, "outer_cone", light.outer_cone_degrees, [](const Node& n) { return n.Number(0.0f, 89.0f); });
+  if (light.inner_cone_degrees > light.outer_cone_degrees) {
+    node.Child(node.Find("inner_cone") ? "inner_cone" : "outer_cone").Expected("inner_cone <= outer_cone");
+  }
+  if (const auto target = node.Find("target")) {
+    const glm::vec3 aim = target->Vec3() - light.position;
+    if (glm::length(aim) < 1e-6f) target->Expected("a point other than the light's position");
+    light.spot_axis = glm::normalize(aim);
+  }
   ReadIf(node, "color", light.color, [](const Node& n) { return n.Vec3(0.0f, 100.0f); });
   ReadIf(node, "ambient", light.ambient, [](const Node& n) { return n.Number(0.0f, 1.0f); });
   ReadIf(node, "specular", light.specular, [](const Node& n) { return n.Number(0.0f, 100.0f); });
@@ -588,6 +607,7 @@ std::vector<SceneObject> ReadObject(const Node& node, Context& context,
     // The file's own textures fill in what the scene's material leaves out.
     if (!object.material.albedo) object.material.albedo = meshes[i].albedo;
     if (!object.material.normal) object.material.normal = meshes[i].normal;
+    ApplyFileMaterial(meshes[i], object.material.params);
     out.push_back(std::move(object));
   }
   return out;

@@ -8,6 +8,7 @@
 #include "rasterizer/depth_only.h"
 #include "rasterizer/resolve.h"
 #include "techniques/displacement_stage.h"
+#include "techniques/punctual_light.h"
 
 namespace knurl {
 
@@ -40,6 +41,11 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
                                                    PackedTexture::Layout::kHeightFootprint);
   flat_normal_ = flat_normal_storage_->View();
   white_ = white_storage_->View();
+  ValidateLight(scene.light, ("scene '" + scene.name + "'").c_str());
+  if (settings.shadows && scene.light.type == LightType::kPoint) {
+    throw std::invalid_argument("shadow maps need a directional or spot light (a point light would need a cube "
+                                "shadow map, which knurl does not have): use --shadows off or another light");
+  }
   for (const SceneObject& object : scene.objects) {
     auto draw = std::make_unique<ObjectDraw>();
     draw->technique = object.technique.value_or(settings.technique);
@@ -144,13 +150,26 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
   const glm::vec3 centre = 0.5f * (lo + hi);
   const float radius = 0.5f * glm::length(hi - lo) + reach + 1e-3f;
   const int size = settings_.shadow_map_size;
-  shadow_view_.light_view_projection = DirectionalShadowMatrix(scene_.light.direction, centre, radius);
   shadow_view_.size = size;
   shadow_view_.pcf_radius = settings_.shadow_filter;
-  // One shadow texel in window depth: the bias scales with the map's footprint.
-  const float texel = 2.0f * radius / size;
-  shadow_view_.constant_bias = 1.0f * texel / (3.0f * radius);
-  shadow_view_.slope_bias = 1.5f * texel / (3.0f * radius);
+  // Bias of 1 shadow texel plus 1.5 texels per unit of slope, in the units ShadowMapView states.
+  constexpr float kConstantBiasTexels = 1.0f, kSlopeBiasTexels = 1.5f;
+  const Lighting& light = scene_.light;
+  if (light.type == LightType::kSpot) {
+    const SpotShadowProjection spot =
+        SpotShadowMatrix(light.position, light.spot_axis, light.outer_cone_degrees, centre, radius);
+    shadow_view_.light_view_projection = spot.view_projection;
+    shadow_view_.perspective = true;
+    shadow_view_.near_plane = spot.near_plane, shadow_view_.far_plane = spot.far_plane;
+    shadow_view_.constant_bias = kConstantBiasTexels * spot.texel_angle / size;
+    shadow_view_.slope_bias = kSlopeBiasTexels * spot.texel_angle / size;
+  } else {
+    shadow_view_.light_view_projection = DirectionalShadowMatrix(light.direction, centre, radius);
+    shadow_view_.perspective = false;
+    const float texel = 2.0f * radius / size;  // world units; the window depth range is 3 radii
+    shadow_view_.constant_bias = kConstantBiasTexels * texel / (3.0f * radius);
+    shadow_view_.slope_bias = kSlopeBiasTexels * texel / (3.0f * radius);
+  }
   if (!shadow_frame_) shadow_frame_ = std::make_unique<FrameBuffer>(size, size);
   std::vector<std::unique_ptr<GeometrySource>> geometry;
   std::vector<DrawCommand> commands;
@@ -171,7 +190,7 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
                                  const Renderer::TileDone& tile_done) {
   for (const auto& draw : objects_) {
     if (draw->params.lighting_space == LightingSpace::kTangentPerVertex) {
-      WriteTangentLighting(draw->vertices, scene_.light.direction, EyeAt(frame), draw->tangent_lit);
+      WriteTangentLighting(draw->vertices, scene_.light, EyeAt(frame), draw->tangent_lit);
     }
   }
   if (settings_.shadows) RenderShadowMap(renderer);

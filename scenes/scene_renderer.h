@@ -24,7 +24,7 @@ struct RenderSettings {
   int width = 0;   // 0: the scene's
   int height = 0;
   std::optional<float> dice_rate;  // displacement: target micro-edge in pixels (adaptive dicing)
-  bool shadows = false;            // shadow map from the directional light
+  bool shadows = false;            // shadow map from the directional or spot light
   int shadow_map_size = 1024;
   int shadow_filter = 1;           // PCF radius: (2r + 1)^2 taps
 };

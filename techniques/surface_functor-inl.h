@@ -50,12 +50,13 @@ struct SurfaceFunctor {
     const UvFootprint uv = UvWithDerivatives(in);
     const Vec3 position = VaryingVec3(in, kVaryingPosition);
     const Vec3 view = Normalize(Sub(Splat(p.eye), position));
-    const Vec3 light = Splat(p.light.direction);
+    const LightSample light_sample = SampleLight(p.light, position);
+    const Vec3& light = light_sample.l;
 
     if constexpr (kTechnique == Technique::kTexture) {
-      const Rgba albedo = SampleTrilinear(p.albedo, uv.u, uv.v, LodOf(p.albedo, uv));
+      const Rgba albedo = Albedo(uv.u, uv.v, uv);
       const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
-      VF n_dot_l = hn::Max(Dot(n, light), hn::Zero(df));
+      VF n_dot_l = hn::Mul(hn::Max(Dot(n, light), hn::Zero(df)), light_sample.falloff);
       if (p.shadow_map.depth) n_dot_l = hn::Mul(n_dot_l, ShadowMapVisibility(p.shadow_map, position, Dot(n, light)));
       const VF lit = p.light.diffuse_only_no_ambient ? n_dot_l : hn::Add(n_dot_l, hn::Set(df, p.light.ambient));
       out.r = hn::Mul(albedo.r, lit), out.g = hn::Mul(albedo.g, lit), out.b = hn::Mul(albedo.b, lit);
@@ -70,7 +71,7 @@ struct SurfaceFunctor {
       const Vec3 view_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingViewTangent)) : ToTangent(frame, view);
       const Vec3 light_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingLightTangent)) : ToTangent(frame, light);
       VF u = uv.u, v = uv.v;
-      VF shadow = hn::Set(df, 1.0f);
+      VF shadow = light_sample.falloff;  // scales the direct terms, like the shadows below
       VF hit_depth = hn::Zero(df);
 
       if constexpr (kOffsets) {
@@ -88,8 +89,9 @@ struct SurfaceFunctor {
         if constexpr (kTechnique == Technique::kPom) PomIntersect(s);
         u = s.u, v = s.v, hit_depth = s.depth;
         if (p.self_shadow != ShadowMode::kNone) {
-          shadow = SelfShadow(depth_at, s, light_t.x, light_t.y, light_t.z, p.height_scale, p.max_layers / 2,
-                              p.self_shadow == ShadowMode::kSoft, p.shadow_softness, in.active);
+          shadow = hn::Mul(shadow, SelfShadow(depth_at, s, light_t.x, light_t.y, light_t.z, p.height_scale,
+                                              p.max_layers / 2, p.self_shadow == ShadowMode::kSoft,
+                                              p.shadow_softness, in.active));
         }
       }
       if (p.shadow_map.depth) shadow = hn::Mul(shadow, ShadowMapVisibility(p.shadow_map, position, light_t.z));
@@ -109,7 +111,7 @@ struct SurfaceFunctor {
         n = MappedNormal(frame, uv, position, u, v);
       }
       // Textures at the shifted coordinate use the unperturbed derivatives (textureGrad).
-      const Rgba albedo = SampleTrilinear(p.albedo, u, v, LodOf(p.albedo, uv));
+      const Rgba albedo = Albedo(u, v, uv);
       const Rgba c = per_vertex ? BlinnPhong(p.light, albedo, n.tangent, light_t, view_t, shadow)
                                 : BlinnPhong(p.light, albedo, n.world, light, view, shadow);
       out.r = c.r, out.g = c.g, out.b = c.b, out.a = c.a;
@@ -117,6 +119,17 @@ struct SurfaceFunctor {
       out.nx = n_world.x, out.ny = n_world.y, out.nz = n_world.z, out.u = u, out.v = v;
       if constexpr (kDepthOut) out.depth = DepthOfHit(in, position, view, view_t, hit_depth);
     }
+  }
+
+  // The albedo texel times glTF's baseColorFactor.
+  HWY_INLINE Rgba Albedo(VF u, VF v, const UvFootprint& uv) const {
+    const DF df;
+    Rgba a = SampleSurfaceTexture(p.albedo, u, v, uv, p.max_anisotropy);
+    if (p.albedo_factor != glm::vec4(1.0f)) {
+      a.r = hn::Mul(a.r, hn::Set(df, p.albedo_factor.r)), a.g = hn::Mul(a.g, hn::Set(df, p.albedo_factor.g));
+      a.b = hn::Mul(a.b, hn::Set(df, p.albedo_factor.b)), a.a = hn::Mul(a.a, hn::Set(df, p.albedo_factor.a));
+    }
+    return a;
   }
 
   // The shading normal in the two frames lighting may happen in.
@@ -135,7 +148,7 @@ struct SurfaceFunctor {
       n.tangent = ToTangent(frame, n.world);
       return n;
     }
-    const Rgba texel = SampleTrilinear(p.normal, u, v, LodOf(p.normal, uv));
+    const Rgba texel = SampleSurfaceTexture(p.normal, u, v, uv, p.max_anisotropy);
     const Vec3 decoded = DecodeNormal(p, texel);
     if (p.normal_space == NormalSpace::kTangent) {
       n.tangent = decoded;

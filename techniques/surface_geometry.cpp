@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "techniques/punctual_light.h"
 #include "techniques/surface_params.h"
 #include "techniques/tangent_frame.h"
 
@@ -33,7 +34,7 @@ SurfaceVertices BuildSurfaceVertices(const Mesh& mesh, const glm::mat4& model) {
   return out;
 }
 
-void WriteTangentLighting(const SurfaceVertices& vertices, const glm::vec3& to_light, const glm::vec3& eye,
+void WriteTangentLighting(const SurfaceVertices& vertices, const Lighting& light, const glm::vec3& eye,
                           std::vector<float>& out) {
   const size_t n = vertices.positions.size();
   out.resize(n * kTangentLitVaryingCount);
@@ -47,6 +48,7 @@ void WriteTangentLighting(const SurfaceVertices& vertices, const glm::vec3& to_l
     const glm::vec3 b = (src[kVaryingTangent + 3] < 0.0f ? -1.0f : 1.0f) * glm::cross(normal, t);
     const glm::vec3 view = glm::normalize(eye - vertices.positions[i]);
     const glm::mat3 tbn_transposed = glm::transpose(glm::mat3(t, b, normal));  // rows T, B, N
+    const glm::vec3 to_light = DirectionToLight(light, vertices.positions[i]);
     const glm::vec3 light_t = tbn_transposed * to_light, view_t = tbn_transposed * view;
     for (int k = 0; k < 3; ++k) dst[kVaryingLightTangent + k] = light_t[k], dst[kVaryingViewTangent + k] = view_t[k];
   }

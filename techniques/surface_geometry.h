@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "techniques/mesh.h"
+#include "techniques/surface_params.h"
 
 namespace knurl {
 
@@ -21,11 +22,11 @@ struct SurfaceVertices {
 SurfaceVertices BuildSurfaceVertices(const Mesh& mesh, const glm::mat4& model);
 
 // The layout of LightingSpace::kTangentPerVertex: each vertex's kSurfaceVaryingCount varyings, then
-// the directional light's `to_light` and the view direction V = normalize(eye - P) in the vertex's
+// the direction towards the light L (punctual_light.h, at the vertex) and V = normalize(eye - P) in the vertex's
 // tangent frame by the transposed TBN, Lt = (T.L, B.L, N.L), with the frame built as the functor
 // builds it per pixel (N normalised, T orthogonalised against N, B = w cross(N, T)).
 // kTangentLitVaryingCount floats per vertex into `out`; V depends on the eye, so once per frame.
-void WriteTangentLighting(const SurfaceVertices& vertices, const glm::vec3& to_light, const glm::vec3& eye,
+void WriteTangentLighting(const SurfaceVertices& vertices, const Lighting& light, const glm::vec3& eye,
                           std::vector<float>& out);
 
 }  // namespace knurl

@@ -32,8 +32,23 @@ enum class ShadowMode { kNone, kHard, kSoft };
 // from evaluating them per pixel (tests state by how much).
 enum class LightingSpace { kTangentPerVertex, kWorldPerPixel };
 
+// Punctual lights as glTF's KHR_lights_punctual defines them: a directional light (parallel rays,
+// no falloff), a point light, and a spot light (a point light with a cone about its axis).
+enum class LightType { kDirectional, kPoint, kSpot };
+
 struct Lighting {
-  glm::vec3 direction{-0.5f, 0.6f, 0.6f};  // towards the light, unit length
+  LightType type = LightType::kDirectional;
+  glm::vec3 direction{-0.5f, 0.6f, 0.6f};  // directional: towards the light, unit length
+  glm::vec3 position{0.0f, 3.0f, 0.0f};    // point and spot: where the light is (world)
+  glm::vec3 spot_axis{0.0f, -1.0f, 0.0f};  // spot: the direction it shines in, unit length
+  // Point and spot: radiant intensity; the direct terms are color * intensity / d^2 (glTF's
+  // inverse-square law), windowed to zero at `range` when range > 0.
+  float intensity = 1.0f;
+  float range = 0.0f;
+  // Spot: full intensity inside the inner cone, none outside the outer one, and glTF's falloff
+  // between: ((cos a - cos outer) / (cos inner - cos outer))^2 clamped to [0, 1]. Half-angles.
+  float inner_cone_degrees = 20.0f;
+  float outer_cone_degrees = 30.0f;
   glm::vec3 color{1.0f};
   float ambient = 0.1f;
   float specular = 0.3f;
@@ -51,6 +66,8 @@ struct SurfaceParams {
   LightingSpace lighting_space = LightingSpace::kWorldPerPixel;  // per vertex needs the 18-float layout
   bool normal_green_down = false;  // DirectX-style map: flip the green channel
   bool normal_two_channel = false; // RG only: z = sqrt(1 - x^2 - y^2)
+  float normal_scale = 1.0f;       // glTF normalTexture.scale: n = normalize(n * (s, s, 1))
+  glm::vec4 albedo_factor{1.0f};   // glTF baseColorFactor: multiplies the albedo texel (linear)
   glm::mat3 object_to_world{1.0f}; // for object-space normal maps (rotation * uniform scale)
   // World-space normals by direction (kWorld): looked up with P - cube_centre, the direction from
   // the object's origin; nullptr: kWorld reads `normal` by uv.
@@ -63,6 +80,7 @@ struct SurfaceParams {
   int min_layers = 8;
   int max_layers = 32;
   int refine_steps = 6;
+  int max_anisotropy = 1;  // albedo and normal maps: 1 trilinear, up to 16 anisotropic samples
   ShadowMode self_shadow = ShadowMode::kNone;
   float shadow_softness = 4.0f;
   bool discard_outside_uv = false;  // silhouettes on non-tiling surfaces

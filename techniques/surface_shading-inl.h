@@ -11,6 +11,7 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
+#include "techniques/punctual_light.h"
 #include "techniques/surface_params.h"
 #include "techniques/texture_sampler-inl.h"
 
@@ -88,7 +89,38 @@ HWY_INLINE Vec3 DecodeNormal(const SurfaceParams& p, const Rgba& c) {
   if (p.normal_two_channel) {
     n.z = hn::Sqrt(hn::Max(hn::Zero(df), hn::NegMulAdd(n.x, n.x, hn::NegMulAdd(n.y, n.y, one))));
   }
+  if (p.normal_scale != 1.0f) {
+    n.x = hn::Mul(n.x, hn::Set(df, p.normal_scale)), n.y = hn::Mul(n.y, hn::Set(df, p.normal_scale));
+  }
   return Normalize(n);
+}
+
+// The light at each lane's world point: the unit direction towards it and the falloff on its
+// direct terms, the formulas of punctual_light.h (its scalar reference) in SIMD.
+struct LightSample {
+  Vec3 l;
+  VF falloff;
+};
+HWY_INLINE LightSample SampleLight(const Lighting& light, const Vec3& position) {
+  const DF df;
+  if (light.type == LightType::kDirectional) return {Splat(light.direction), hn::Set(df, 1.0f)};
+  const Vec3 to = Sub(Splat(light.position), position);
+  const VF d2 = hn::Max(Dot(to, to), hn::Set(df, kMinLightDistance * kMinLightDistance));
+  const VF inv_d = hn::Div(hn::Set(df, 1.0f), hn::Sqrt(d2));
+  LightSample s{Scale(to, inv_d), hn::Div(hn::Set(df, light.intensity), d2)};
+  if (light.range > 0.0f) {
+    const VF ratio2 = hn::Mul(d2, hn::Set(df, 1.0f / (light.range * light.range)));
+    const VF window = hn::Max(hn::NegMulAdd(ratio2, ratio2, hn::Set(df, 1.0f)), hn::Zero(df));
+    s.falloff = hn::Mul(s.falloff, hn::Mul(window, window));
+  }
+  if (light.type == LightType::kSpot) {
+    const SpotCone cone = SpotConeOf(light);
+    const VF cd = hn::Neg(Dot(s.l, Splat(light.spot_axis)));
+    const VF t = hn::Min(hn::Max(hn::MulAdd(cd, hn::Set(df, cone.scale), hn::Set(df, cone.offset)), hn::Zero(df)),
+                         hn::Set(df, 1.0f));
+    s.falloff = hn::Mul(s.falloff, hn::Mul(t, t));
+  }
+  return s;
 }
 
 // x^k for k a power of two by repeated squaring (k = 32: five multiplies).
@@ -131,6 +163,12 @@ HWY_INLINE UvFootprint UvWithDerivatives(const Fragments& in) {
 HWY_INLINE VF LodOf(const TextureView& t, const UvFootprint& f) {
   return TextureLod(t, f.dudx, f.dvdx, f.dudy, f.dvdy);
 }
+// A surface texture at (u, v) with the footprint of the unperturbed uv (textureGrad): trilinear, or
+// anisotropic with up to `max_anisotropy` samples.
+HWY_INLINE Rgba SampleSurfaceTexture(const TextureView& t, VF u, VF v, const UvFootprint& f, int max_anisotropy) {
+  if (max_anisotropy <= 1) return SampleTrilinear(t, u, v, LodOf(t, f));
+  return SampleAnisotropic(t, u, v, f.dudx, f.dvdx, f.dudy, f.dvdy, max_anisotropy);
+}
 
 // Shadow-map visibility in [0, 1] of world point p: percentage-closer filtering over
 // (2r + 1)^2 texels around the point's texel, with a bias growing with the slope to the light
@@ -145,16 +183,32 @@ HWY_INLINE VF ShadowMapVisibility(const ShadowMapView& s, const Vec3& p, VF n_do
   };
   const VF size = hn::Set(df, static_cast<float>(s.size));
   const VF half = hn::Set(df, 0.5f);
-  const VF tx = hn::Mul(hn::MulAdd(row(0), half, half), size);        // orthographic: w = 1
-  const VF ty = hn::Mul(hn::NegMulAdd(row(1), half, half), size);     // row 0 = top
-  const VF depth = hn::MulAdd(row(2), half, half);
   const VF cos_l = hn::Max(hn::Abs(n_dot_l), hn::Set(df, 0.05f));
   const VF tan_l = hn::Min(hn::Div(hn::Sqrt(hn::Max(hn::NegMulAdd(cos_l, cos_l, hn::Set(df, 1.0f)), hn::Zero(df))), cos_l),
                            hn::Set(df, 10.0f));
-  const VF biased = hn::Sub(depth, hn::MulAdd(tan_l, hn::Set(df, s.slope_bias), hn::Set(df, s.constant_bias)));
+  const VF bias = hn::MulAdd(tan_l, hn::Set(df, s.slope_bias), hn::Set(df, s.constant_bias));
+  VF light_x = row(0), light_y = row(1), biased;  // the light's NDC x, y once divided
+  VF in_front = hn::Set(df, 1.0f);  // orthographic maps have no "behind the light"
+  if (s.perspective) {
+    // w is the distance along the light's axis; the bias moves the point towards the light by a
+    // fraction of it, and GL's perspective depth of the moved point is what the map stores:
+    // window z = (f + n) / (2 (f - n)) + 1/2 - f n / ((f - n) w).
+    const VF w = row(3);
+    in_front = hn::IfThenElseZero(hn::Gt(w, hn::Set(df, s.near_plane)), in_front);
+    const VF inv_w = hn::Div(hn::Set(df, 1.0f), hn::Max(w, hn::Set(df, s.near_plane)));
+    light_x = hn::Mul(light_x, inv_w), light_y = hn::Mul(light_y, inv_w);
+    const float n = s.near_plane, f = s.far_plane;
+    const VF moved_w = hn::Max(hn::NegMulAdd(w, bias, w), hn::Set(df, n));
+    biased = hn::MulAdd(hn::Div(hn::Set(df, 1.0f), moved_w), hn::Set(df, -f * n / (f - n)),
+                        hn::Set(df, 0.5f * (f + n) / (f - n) + 0.5f));
+  } else {
+    biased = hn::Sub(hn::MulAdd(row(2), half, half), bias);  // orthographic: w = 1
+  }
+  const VF tx = hn::Mul(hn::MulAdd(light_x, half, half), size);
+  const VF ty = hn::Mul(hn::NegMulAdd(light_y, half, half), size);  // row 0 = top
   const VF inside = hn::IfThenElseZero(
       hn::And(hn::And(hn::Ge(tx, hn::Zero(df)), hn::Lt(tx, size)), hn::And(hn::Ge(ty, hn::Zero(df)), hn::Lt(ty, size))),
-      hn::Set(df, 1.0f));
+      in_front);
   const VI last = hn::Set(di, s.size - 1);
   const VI ix = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(tx, hn::Zero(df)), size)));
   const VI iy = hn::ConvertTo(di, hn::Floor(hn::Min(hn::Max(ty, hn::Zero(df)), size)));

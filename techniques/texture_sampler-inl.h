@@ -166,6 +166,45 @@ HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
   return LerpRgba(SampleBilinear(t, m.level0, u, v), SampleBilinear(t, m.level1, u, v), m.blend);
 }
 
+// EXT_texture_filter_anisotropic as texture_sampler_reference.h's SampleAnisotropic states it:
+// N = min(ceil(Pmax / Pmin), max_aniso) trilinear samples along the derivative with the longer
+// footprint, at LOD log2(Pmax / N), averaged. N varies per lane; the loop runs to the largest N of
+// the batch and masks out the samples a lane does not take.
+HWY_INLINE Rgba SampleAnisotropic(const TextureView& t, VF u, VF v, VF dudx, VF dvdx, VF dudy, VF dvdy,
+                                  int max_aniso) {
+  const DF df;
+  const VF w = hn::Set(df, t.level_widthf[0]), h = hn::Set(df, t.level_heightf[0]);
+  const VF ax = hn::Mul(dudx, w), ay = hn::Mul(dvdx, h), bx = hn::Mul(dudy, w), by = hn::Mul(dvdy, h);
+  const VF px = hn::Sqrt(hn::MulAdd(ax, ax, hn::Mul(ay, ay)));
+  const VF py = hn::Sqrt(hn::MulAdd(bx, bx, hn::Mul(by, by)));
+  const MF x_major = hn::Ge(px, py);
+  const VF p_max = hn::Max(px, py), p_min = hn::Min(px, py);
+  const VF major_u = hn::IfThenElse(x_major, dudx, dudy), major_v = hn::IfThenElse(x_major, dvdx, dvdy);
+  const VF cap = hn::Set(df, static_cast<float>(max_aniso)), zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  // Pmin = 0 < Pmax (a line footprint) takes max_aniso samples; both 0 (or NaN) takes one.
+  VF n = hn::IfThenElse(hn::Gt(p_min, zero), hn::Min(hn::Ceil(hn::Div(p_max, hn::Max(p_min, hn::Set(df, 1e-30f)))), cap),
+                        hn::IfThenElse(hn::Gt(p_max, zero), cap, one));
+  n = hn::Min(hn::Max(n, one), cap);  // NaN -> 1
+  const VF lod = hn::Log2(df, hn::Max(hn::Div(p_max, n), hn::Set(df, 1e-20f)));
+  const MipPair mips = SelectMips(t, lod);
+  const VF inv_n1 = hn::Div(one, hn::Add(n, one));
+  const int samples = static_cast<int>(hn::GetLane(hn::MaxOfLanes(df, n)));
+  Rgba sum{zero, zero, zero, zero};
+  for (int i = 1; i <= samples; ++i) {
+    const VF fi = hn::Set(df, static_cast<float>(i));
+    const MF taken = hn::Le(fi, n);
+    const VF offset = hn::MulSub(fi, inv_n1, hn::Set(df, 0.5f));  // i / (N + 1) - 1/2
+    const VF su = hn::MulAdd(major_u, offset, u), sv = hn::MulAdd(major_v, offset, v);
+    const Rgba c = LerpRgba(SampleBilinear(t, mips.level0, su, sv), SampleBilinear(t, mips.level1, su, sv), mips.blend);
+    sum.r = hn::Add(sum.r, hn::IfThenElseZero(taken, c.r));
+    sum.g = hn::Add(sum.g, hn::IfThenElseZero(taken, c.g));
+    sum.b = hn::Add(sum.b, hn::IfThenElseZero(taken, c.b));
+    sum.a = hn::Add(sum.a, hn::IfThenElseZero(taken, c.a));
+  }
+  const VF inv_n = hn::Div(one, n);
+  return {hn::Mul(sum.r, inv_n), hn::Mul(sum.g, inv_n), hn::Mul(sum.b, inv_n), hn::Mul(sum.a, inv_n)};
+}
+
 // R of the texels at `index` of a kHeightFootprint texture (byte 0 is the texel's own R).
 HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
   return UnpackChannel(hn::GatherIndex(DU(), t.texels, index), 0);

@@ -12,6 +12,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "scenes/mesh_file.h"
 #include "techniques/mikktspace.h"
 #include "test_support.h"
 
@@ -196,6 +197,11 @@ TEST_CASE("a .gltf quad loads attributes, flips v, and refers to its textures", 
   CHECK(material.normal_image == 0);
   CHECK(scene.images[0].path == (TestDir() / "tex.png").string());
   CheckQuadImage(scene.images[0]);
+  // LoadMeshFile hands the factors on with the textures (ApplyFileMaterial puts them in a material).
+  const std::vector<FileMesh> files = LoadMeshFile(path);
+  REQUIRE(files.size() == 1);
+  CHECK(files[0].base_color_factor == glm::vec4(1.0f, 0.5f, 0.25f, 1.0f));
+  CHECK(files[0].normal_scale == 0.5f);
 }
 
 TEST_CASE("a .glb quad with an embedded image loads the same", "[gltf_loader]") {

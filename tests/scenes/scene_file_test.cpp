@@ -294,6 +294,29 @@ TEST_CASE("scene file errors name the file, the key and what was expected", "[sc
   }
 }
 
+TEST_CASE("a spot light's keys arrive in the Scene and a bad cone names its key", "[scene_file][lights]") {
+  const std::string path = WriteFile(
+      "spot.json", std::string("{") + kCamera +
+                       R"(, "light": {"type": "spot", "position": [0, 4, 0], "target": [3, 0, 0], "intensity": 20,
+                                      "range": 9, "inner_cone": 12, "outer_cone": 25},
+                            "objects": [{"shape": "quad"}]})");
+  const Scene scene = LoadSceneFile(path);
+  CHECK(scene.light.type == LightType::kSpot);
+  CheckVec(scene.light.position, {0, 4, 0});
+  CheckVec(scene.light.spot_axis, glm::vec3(3, -4, 0) / 5.0f);
+  CHECK(scene.light.intensity == 20.0f);
+  CHECK(scene.light.range == 9.0f);
+  CHECK(scene.light.inner_cone_degrees == 12.0f);
+  CHECK(scene.light.outer_cone_degrees == 25.0f);
+  const std::string e = ErrorOf("cone.json", std::string("{") + kCamera +
+                                                 R"(, "light": {"type": "spot", "inner_cone": 40, "outer_cone": 30},
+                                                      "objects": [{"shape": "quad"}]})");
+  CHECK_THAT(e, Contains("cone.json") && Contains("light.inner_cone: expected inner_cone <= outer_cone"));
+  const std::string type = ErrorOf("type.json", std::string("{") + kCamera +
+                                                    R"(, "light": {"type": "area"}, "objects": [{"shape": "quad"}]})");
+  CHECK_THAT(type, Contains("light.type: expected a light type (directional|point|spot)"));
+}
+
 TEST_CASE("the scene option takes names ending in .json as scene files", "[scene_file]") {
   CHECK(IsSceneFilePath("scenes/examples/brick-wall-pom.json"));
   CHECK(IsSceneFilePath("WALL.JSON"));

@@ -197,6 +197,19 @@ std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<
   return out;
 }
 
+std::vector<glm::vec4> Anisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                                   const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,
+                                   int max_aniso) {
+  const DF df;
+  std::vector<glm::vec4> out(uv.size());
+  for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
+    StoreRgba(kn::SampleAnisotropic(texture, LoadU(uv, i), LoadV(uv, i), LoadU(ddx, i), LoadV(ddx, i),
+                                    LoadU(ddy, i), LoadV(ddy, i), max_aniso),
+              i, out);
+  }
+  return out;
+}
+
 std::vector<float> QuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv) {
   const DF df;
   std::vector<float> out(uv.size());
@@ -233,6 +246,10 @@ std::vector<float> HeightBilinear(const TextureView&, const std::vector<int>&,
                                   const std::vector<glm::vec2>&) {
   return {};
 }
+std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::vec2>&,
+                                   const std::vector<glm::vec2>&, const std::vector<glm::vec2>&, int) {
+  return {};
+}
 std::vector<float> QuadLod(const TextureView&, const std::vector<glm::vec2>&) { return {}; }
 #endif  // HWY_TARGET != HWY_SCALAR
 
@@ -266,6 +283,7 @@ HWY_EXPORT(Bilinear);
 HWY_EXPORT(Trilinear);
 HWY_EXPORT(HeightBilinear);
 HWY_EXPORT(QuadLod);
+HWY_EXPORT(Anisotropic);
 
 std::vector<SearchHit> RunSearch(const DepthField& field, const SearchConfig& config,
                                  const std::vector<ViewRay>& rays) {
@@ -296,6 +314,11 @@ std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
 }
 std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv) {
   return HWY_DYNAMIC_DISPATCH(QuadLod)(texture, uv);
+}
+std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                                            const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,
+                                            int max_aniso) {
+  return HWY_DYNAMIC_DISPATCH(Anisotropic)(texture, uv, ddx, ddy, max_aniso);
 }
 
 }  // namespace knurl::test

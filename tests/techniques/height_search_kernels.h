@@ -75,6 +75,11 @@ std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,
                                            const std::vector<glm::vec2>& uv);
 
+// SampleAnisotropic at uv[i] with the uv derivatives ddx[i], ddy[i] and at most max_aniso samples.
+std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                                            const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,
+                                            int max_aniso);
+
 // TextureLod from coarse quad derivatives (Ddx, Ddy), as the functors take it: uv holds 2x2 quads
 // of four consecutive entries, pixels (0,0), (1,0), (0,1), (1,1); the size is a multiple of 4.
 std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv);

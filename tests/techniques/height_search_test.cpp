@@ -580,6 +580,46 @@ TEST_CASE("SIMD bilinear and trilinear equal the scalar reference for every wrap
   });
 }
 
+TEST_CASE("SIMD anisotropic filtering equals the reference's EXT_texture_filter_anisotropic",
+          "[height_search][sampler]") {
+  // Footprints from isotropic to 40:1, in every direction, from 0.1 to 64 level-0 texels, plus a
+  // line footprint (one derivative zero) and a point (both zero).
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> coordinate(-2.0f, 3.0f), angle(0.0f, 6.2831853f);
+  std::uniform_real_distribution<float> log_length(std::log(0.1f), std::log(64.0f)), log_ratio(0.0f, std::log(40.0f));
+  std::vector<glm::vec2> uv, ddx, ddy;
+  while (uv.size() < 2000) {
+    const float a = angle(rng), major = std::exp(log_length(rng)) / 64.0f;
+    const float ratio = std::exp(log_ratio(rng));
+    // Near an integer ratio, float and double ceil may pick different sample counts.
+    if (std::abs(ratio - std::round(ratio)) < 1e-3f) continue;
+    uv.push_back({coordinate(rng), coordinate(rng)});
+    const glm::vec2 along(std::cos(a), std::sin(a) * 2.0f);  // the texture is 64 x 32
+    const glm::vec2 across(-std::sin(a), std::cos(a) * 2.0f);
+    const bool x_major = uv.size() % 2 == 0;
+    (x_major ? ddx : ddy).push_back(along * major);
+    (x_major ? ddy : ddx).push_back(across * (major / ratio));
+  }
+  for (const glm::vec2 d : {glm::vec2(0.1f, 0.0f), glm::vec2(0.0f)}) {
+    uv.push_back({0.3f, 0.7f}), ddx.push_back(d), ddy.push_back(glm::vec2(0.0f));
+  }
+  ForEachTarget([&] {
+    const Texture texture = RandomTexture(41, WrapMode::kRepeat, ColorSpace::kLinear);
+    const PackedTexture packed(texture, PackedTexture::Layout::kRgba8);
+    for (const int max_aniso : {1, 2, 4, 16}) {
+      const std::vector<glm::vec4> simd = RunSampleAnisotropic(packed.View(), uv, ddx, ddy, max_aniso);
+      REQUIRE(simd.size() == uv.size());
+      double error = 0.0;
+      for (size_t i = 0; i < uv.size(); ++i) {
+        error = std::max(error, MaxChannelError(simd[i], SampleAnisotropic(texture, uv[i], ddx[i], ddy[i], max_aniso)));
+      }
+      INFO("max_aniso " << max_aniso << ": max error " << error);
+      // Float LOD (Highway's log2) against double: the blend weight differs by ~1e-6.
+      CHECK(error <= 2e-5);
+    }
+  });
+}
+
 TEST_CASE("SIMD sRGB sampling is within the cubic decode fit's error of the reference",
           "[height_search][sampler]") {
   // The fit's error per byte, measured through the SIMD sampler: bilinear at texel centres (zero

@@ -320,4 +320,44 @@ TEST_CASE("a world-space cube map of an undisplaced sphere shades like the geome
 }
 
 }  // namespace
+TEST_CASE("glTF's baseColorFactor scales the albedo and normalTexture.scale 0 flattens the map",
+          "[normal_mapping]") {
+  constexpr int kW = 96, kH = 72;
+  const glm::mat4 model = Placed();
+  const glm::vec3 eye = glm::vec3(model[3]) + glm::mat3(model) * glm::vec3(0.3f, 0.2f, 1.8f);
+  Material tilted;
+  tilted.albedo = Solid(PackRgba8(110, 110, 110, 255));
+  tilted.normal = Solid(PackRgba8(230, 40, 180, 255));
+  Scene scene = OneObject(MakeQuad(2.0f, 1.0f), tilted, model, eye);
+  scene.light.specular = 0.0f;  // the specular term is not scaled by the albedo
+  const RenderSettings normal = WithTechnique(Technique::kNormal);
+  const auto plain = RenderScene(scene, normal, kW, kH);
+  Scene factored = scene;
+  factored.objects[0].material.params.albedo_factor = glm::vec4(0.5f, 0.25f, 1.0f, 1.0f);
+  const auto scaled = RenderScene(factored, normal, kW, kH);
+  double worst = 0.0;
+  int pixels = 0;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      if (plain->DepthAt(x, y) >= 1.0f) continue;
+      const glm::vec4 a = plain->ColorAt(x, y), b = scaled->ColorAt(x, y);
+      worst = std::max({worst, std::abs(b.r - 0.5 * a.r), std::abs(b.g - 0.25 * a.g), std::abs(double{b.b} - a.b)});
+      ++pixels;
+    }
+  }
+  INFO("pixels " << pixels << ", worst deviation from the factor " << worst);
+  CHECK(pixels > 2000);
+  CHECK(worst < 1e-6);
+
+  // Scale 0 leaves (0, 0, z): the tilted map and the flat one shade alike, which they do not at 1.
+  Scene flattened = scene, flat_scale0 = scene;
+  flattened.objects[0].material.params.normal_scale = 0.0f;
+  flat_scale0.objects[0].material.normal = Solid(PackRgba8(128, 128, 255, 255));
+  flat_scale0.objects[0].material.params.normal_scale = 0.0f;
+  const auto tilted_flat = RenderScene(flattened, normal, kW, kH);
+  const auto flat_flat = RenderScene(flat_scale0, normal, kW, kH);
+  CHECK(CompareFrames(*tilted_flat, *flat_flat).max_abs < 1e-6f);
+  CHECK(CompareFrames(*plain, *tilted_flat).max_abs > 0.02f);
+}
+
 }  // namespace knurl
