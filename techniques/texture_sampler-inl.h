@@ -63,43 +63,80 @@ HWY_INLINE VF WrapTexel(VF i, VF size, WrapMode wrap) {
   }
 }
 
-// The four texel indices and weights of a bilinear footprint at (u, v) on per-lane `level`.
+// Sizes and offsets of the mip level each lane samples.
+struct LevelLanes {
+  VF width, height;
+  VI row_width, offset;
+};
+HWY_INLINE LevelLanes GatherLevels(const TextureView& t, VI level) {
+  const DF df;
+  const DI di;
+  const VF w = hn::GatherIndex(df, t.level_widthf, level);
+  return {w, hn::GatherIndex(df, t.level_heightf, level), hn::ConvertTo(di, w), hn::GatherIndex(di, t.level_offset, level)};
+}
+// Every lane on level k (the usual case: the LOD changes slowly across a 4x4 block): broadcasts
+// instead of three gathers.
+HWY_INLINE LevelLanes BroadcastLevel(const TextureView& t, int k) {
+  const DF df;
+  const DI di;
+  return {hn::Set(df, t.level_widthf[k]), hn::Set(df, t.level_heightf[k]), hn::Set(di, t.level_width[k]),
+          hn::Set(di, t.level_offset[k])};
+}
+HWY_INLINE LevelLanes LevelsOf(const TextureView& t, VI level) {
+  const DI di;
+  const int32_t first = hn::GetLane(level);
+  return hn::AllTrue(di, hn::Eq(level, hn::Set(di, first))) ? BroadcastLevel(t, first) : GatherLevels(t, level);
+}
+
+// The four texel indices and weights of a bilinear footprint at (u, v) on the lanes' levels.
 struct BilinearFootprint {
   VI i00, i10, i01, i11;  // absolute indices into TextureView::texels
   VF fx, fy;              // weights of the +x and +y texels
 };
 
-HWY_INLINE BilinearFootprint Footprint(const TextureView& t, VI level, VF u, VF v, bool need_all) {
+HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l, VF u, VF v, bool need_all) {
   const DF df;
   const DI di;
   // NaN or infinite coordinates sample texel 0 instead of indexing with garbage.
   const VF limit = hn::Set(df, 1e6f);
   u = hn::IfThenElseZero(hn::Lt(hn::Abs(u), limit), u);
   v = hn::IfThenElseZero(hn::Lt(hn::Abs(v), limit), v);
-  const VF w = hn::GatherIndex(df, t.level_widthf, level);
-  const VF h = hn::GatherIndex(df, t.level_heightf, level);
-  const VI offset = hn::GatherIndex(di, t.level_offset, level);
-  const VF x = hn::Sub(hn::Mul(u, w), hn::Set(df, 0.5f));
-  const VF y = hn::Sub(hn::Mul(v, h), hn::Set(df, 0.5f));
+  const VF x = hn::Sub(hn::Mul(u, l.width), hn::Set(df, 0.5f));
+  const VF y = hn::Sub(hn::Mul(v, l.height), hn::Set(df, 0.5f));
   const VF x0 = hn::Floor(x), y0 = hn::Floor(y);
   BilinearFootprint f;
   f.fx = hn::Sub(x, x0);
   f.fy = hn::Sub(y, y0);
-  const VI row_width = hn::ConvertTo(di, w);
-  const VI xa = hn::ConvertTo(di, WrapTexel(x0, w, t.wrap));
-  const VI ya = hn::ConvertTo(di, WrapTexel(y0, h, t.wrap));
-  const VI row_a = hn::Add(offset, hn::Mul(ya, row_width));
+  VI xa, ya, xb = hn::Zero(di), yb = hn::Zero(di);
+  if (t.power_of_two_repeat) {
+    // i mod 2^n = i AND (2^n - 1) for every int32 i, negative ones included. Indices beyond
+    // int32 (|u| near the 1e6 limit on big levels) still AND into the level.
+    const VI one = hn::Set(di, 1);
+    const VI mask_x = hn::Sub(l.row_width, one), mask_y = hn::Sub(hn::ConvertTo(di, l.height), one);
+    const VI ix = hn::ConvertTo(di, x0), iy = hn::ConvertTo(di, y0);
+    xa = hn::And(ix, mask_x), ya = hn::And(iy, mask_y);
+    xb = hn::And(hn::Add(ix, one), mask_x), yb = hn::And(hn::Add(iy, one), mask_y);
+  } else {
+    const VF one = hn::Set(df, 1.0f);
+    xa = hn::ConvertTo(di, WrapTexel(x0, l.width, t.wrap));
+    ya = hn::ConvertTo(di, WrapTexel(y0, l.height, t.wrap));
+    if (need_all) {
+      xb = hn::ConvertTo(di, WrapTexel(hn::Add(x0, one), l.width, t.wrap));
+      yb = hn::ConvertTo(di, WrapTexel(hn::Add(y0, one), l.height, t.wrap));
+    }
+  }
+  const VI row_a = hn::Add(l.offset, hn::Mul(ya, l.row_width));
   f.i00 = hn::Add(row_a, xa);
   if (need_all) {
-    const VF one = hn::Set(df, 1.0f);
-    const VI xb = hn::ConvertTo(di, WrapTexel(hn::Add(x0, one), w, t.wrap));
-    const VI yb = hn::ConvertTo(di, WrapTexel(hn::Add(y0, one), h, t.wrap));
-    const VI row_b = hn::Add(offset, hn::Mul(yb, row_width));
+    const VI row_b = hn::Add(l.offset, hn::Mul(yb, l.row_width));
     f.i10 = hn::Add(row_a, xb);
     f.i01 = hn::Add(row_b, xa);
     f.i11 = hn::Add(row_b, xb);
   }
   return f;
+}
+HWY_INLINE BilinearFootprint Footprint(const TextureView& t, VI level, VF u, VF v, bool need_all) {
+  return Footprint(t, LevelsOf(t, level), u, v, need_all);
 }
 
 HWY_INLINE VF UnpackChannel(VU texel, int shift) {
@@ -163,7 +200,11 @@ HWY_INLINE MipPair SelectMips(const TextureView& t, VF lod) {
 
 HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
   const MipPair m = SelectMips(t, lod);
-  return LerpRgba(SampleBilinear(t, m.level0, u, v), SampleBilinear(t, m.level1, u, v), m.blend);
+  const Rgba near = SampleBilinear(t, m.level0, u, v);
+  // Magnification (or the last level) on every lane: the second level has weight 0, and
+  // Lerp(a, b, 0) is a exactly, so skipping it changes nothing.
+  if (hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) return near;
+  return LerpRgba(near, SampleBilinear(t, m.level1, u, v), m.blend);
 }
 
 // EXT_texture_filter_anisotropic as texture_sampler_reference.h's SampleAnisotropic states it:
@@ -230,7 +271,9 @@ HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
 }
 
 HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
-  return Lerp(SampleHeightBilinear(t, m.level0, u, v), SampleHeightBilinear(t, m.level1, u, v), m.blend);
+  const VF near = SampleHeightBilinear(t, m.level0, u, v);
+  if (hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) return near;  // as in SampleTrilinear
+  return Lerp(near, SampleHeightBilinear(t, m.level1, u, v), m.blend);
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR

@@ -31,6 +31,9 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
   view_.level_count = static_cast<int>(texture.levels.size());
   view_.color_space = texture.color_space;
   view_.wrap = texture.wrap;
+  const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+  view_.power_of_two_repeat = texture.wrap == WrapMode::kRepeat && power_of_two(texture.levels[0].width) &&
+                              power_of_two(texture.levels[0].height);
   size_t offset = 0;
   for (int k = 0; k < view_.level_count; ++k) {
     const TextureLevel& level = texture.levels[k];

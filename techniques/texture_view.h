@@ -18,6 +18,9 @@ struct TextureView {
   int level_count = 0;
   ColorSpace color_space = ColorSpace::kLinear;
   WrapMode wrap = WrapMode::kRepeat;
+  // Repeat wrap on power-of-two sizes (every level then is one): the wrap is an AND of the texel
+  // index, no division.
+  bool power_of_two_repeat = false;
   alignas(64) int32_t level_offset[kMaxMipLevels] = {};
   alignas(64) int32_t level_width[kMaxMipLevels] = {};
   alignas(64) int32_t level_height[kMaxMipLevels] = {};
