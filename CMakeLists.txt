@@ -45,6 +45,7 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 add_subdirectory(rasterizer)
 add_subdirectory(techniques)
 add_subdirectory(scenes)
+add_subdirectory(reference)
 add_subdirectory(app)
 add_subdirectory(bench)
 

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "reference/reference_renderer.h"
+
 namespace knurl::cli {
 
 using Command = std::function<int()>;
@@ -15,5 +17,10 @@ Command AddBenchCommand(CLI::App& app);
 Command AddListCommand(CLI::App& app);
 Command AddDiffCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
+Command AddReferenceCommand(CLI::App& app);
+
+// The reference's sampling options (--samples, --step), shared by `reference` and
+// `compare --reference`.
+void AddReferenceOptions(CLI::App& command, ReferenceSettings& settings);
 
 }  // namespace knurl::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   commands["list"] = knurl::cli::AddListCommand(app);
   commands["diff"] = knurl::cli::AddDiffCommand(app);
   commands["compare"] = knurl::cli::AddCompareCommand(app);
+  commands["reference"] = knurl::cli::AddReferenceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

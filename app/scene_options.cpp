@@ -59,9 +59,10 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
   c.add_flag("--depth-out", o.depth_out, "relief/pom/steep write the depth of the found intersection");
-  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
-  c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution")->check(CLI::Range(64, 8192))->capture_default_str();
-  c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
+  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off (default: the scene's, off for built-ins)")
+      ->check(CLI::IsMember({"on", "off"}));
+  c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution (default 1024)")->check(CLI::Range(64, 8192));
+  c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps; default 1)")->check(CLI::Range(0, 4));
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
       ->check(CLI::Range(0.25f, 64.0f));
 }
@@ -170,9 +171,9 @@ RenderSettings ChosenSettings(const SceneOptions& o, const Scene& scene) {
   settings.technique = ChosenTechnique(o, scene);
   settings.output = ChosenOutput(o);
   settings.dice_rate = o.dice_rate;
-  settings.shadows = o.shadows == "on";
-  settings.shadow_map_size = o.shadow_map_size;
-  settings.shadow_filter = o.shadow_filter;
+  settings.shadows = o.shadows ? *o.shadows == "on" : scene.shadows.enabled;
+  settings.shadow_map_size = o.shadow_map_size.value_or(scene.shadows.map_size);
+  settings.shadow_filter = o.shadow_filter.value_or(scene.shadows.filter);
   return settings;
 }
 

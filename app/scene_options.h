@@ -29,9 +29,8 @@ struct SceneOptions {
   std::optional<int> min_layers, max_layers, refine_steps;
   bool discard_outside_uv = false;
   bool depth_out = false;
-  std::string shadows = "off";
-  int shadow_map_size = 1024;
-  int shadow_filter = 1;
+  std::optional<std::string> shadows;  // unset: the scene's
+  std::optional<int> shadow_map_size, shadow_filter;
 };
 
 void AddSceneOptions(CLI::App& command, SceneOptions& options, const std::string& default_scene);

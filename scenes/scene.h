@@ -57,6 +57,14 @@ struct Turntable {
   glm::vec3 axis{0.0f, 1.0f, 0.0f};
 };
 
+// A shadow map from the directional light (techniques/shadow_map.h); `--shadows` and its flags
+// override it.
+struct ShadowSettings {
+  bool enabled = false;
+  int map_size = 1024;  // texels per side, 64 to 8192
+  int filter = 1;       // PCF radius: (2r + 1)^2 taps, 0 to 4
+};
+
 struct Scene {
   std::string name;
   std::string description;
@@ -69,6 +77,7 @@ struct Scene {
   int height = 720;
   bool linear_output = false;  // bench scenes: linear UNORM8 like the GL spec; others: sRGB
   Turntable turntable;
+  ShadowSettings shadows;
 };
 
 }  // namespace knurl

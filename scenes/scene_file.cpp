@@ -606,9 +606,25 @@ Turntable ReadAnimation(const Node& node) {
   return t;
 }
 
+// `true` / `false`, or an object: enabled (default true), map_size, filter.
+ShadowSettings ReadShadows(const Node& node) {
+  ShadowSettings shadows;
+  if (node.json().is_boolean()) {
+    shadows.enabled = node.Bool();
+    return shadows;
+  }
+  if (!node.json().is_object()) node.Expected("true, false or an object with enabled, map_size, filter");
+  node.ExpectObject({"enabled", "map_size", "filter"});
+  shadows.enabled = true;
+  ReadIf(node, "enabled", shadows.enabled, [](const Node& n) { return n.Bool(); });
+  ReadIf(node, "map_size", shadows.map_size, [](const Node& n) { return n.Integer(64, 8192); });
+  ReadIf(node, "filter", shadows.filter, [](const Node& n) { return n.Integer(0, 4); });
+  return shadows;
+}
+
 Scene ReadScene(const Node& root, Context& context) {
   root.ExpectObject({"name", "description", "resolution", "background", "technique", "camera",
-                     "light", "materials", "objects", "animation"});
+                     "light", "materials", "objects", "animation", "shadows"});
   Scene s;
   s.name = std::filesystem::path(context.file).stem().string();
   s.description = "scene file " + context.file;
@@ -642,6 +658,7 @@ Scene ReadScene(const Node& root, Context& context) {
     }
   }
   ReadIf(root, "animation", s.turntable, [](const Node& n) { return ReadAnimation(n); });
+  ReadIf(root, "shadows", s.shadows, [](const Node& n) { return ReadShadows(n); });
   return s;
 }
 

@@ -7,6 +7,7 @@
 
 #include "rasterizer/depth_only.h"
 #include "rasterizer/resolve.h"
+#include "scenes/scene_camera.h"
 #include "techniques/displacement_stage.h"
 
 namespace knurl {
@@ -88,19 +89,10 @@ const TextureView& SceneRenderer::Packed(const std::shared_ptr<const Texture>& t
   return slot->View();
 }
 
-glm::vec3 SceneRenderer::EyeAt(int frame) const {
-  const CameraSettings& c = scene_.camera;
-  if (!scene_.turntable.enabled || frame == 0) return c.eye;
-  const float angle = 2.0f * 3.14159265358979f * static_cast<float>(frame) / scene_.turntable.frame_count;
-  const glm::mat4 rotation = glm::rotate(glm::mat4(1.0f), angle, scene_.turntable.axis);
-  return c.target + glm::vec3(rotation * glm::vec4(c.eye - c.target, 0.0f));
-}
+glm::vec3 SceneRenderer::EyeAt(int frame) const { return EyeAtFrame(scene_, frame); }
 
 glm::mat4 SceneRenderer::ViewProjection(int frame) const {
-  const CameraSettings& c = scene_.camera;
-  const glm::mat4 projection = glm::perspective(glm::radians(c.fov_y_degrees),
-                                                static_cast<float>(width_) / height_, c.near_plane, c.far_plane);
-  return projection * glm::lookAt(EyeAt(frame), c.target, c.up);
+  return ViewProjectionAtFrame(scene_, width_, height_, frame);
 }
 
 std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm::mat4& view_projection, int width,

@@ -6,7 +6,7 @@ file(GLOB_RECURSE knurl_test_helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 list(FILTER knurl_test_helpers EXCLUDE REGEX "_test\\.cpp$")
 add_executable(knurl_tests test_main.cpp test_support.cpp ${knurl_test_helpers} ${knurl_test_sources})
 target_include_directories(knurl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
-target_link_libraries(knurl_tests PRIVATE knurl_scenes Catch2::Catch2)
+target_link_libraries(knurl_tests PRIVATE knurl_scenes knurl_reference Catch2::Catch2)
 target_compile_definitions(knurl_tests PRIVATE
   KNURL_DEFAULT_ASSETS_DIR="${KNURL_ASSETS_DIR}"
   KNURL_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"

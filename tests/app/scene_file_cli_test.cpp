@@ -136,3 +136,29 @@ TEST_CASE("a scene file error on the command line is one line naming file and ke
 }
 
 }  // namespace knurl::test
+
+TEST_CASE("a scene file's shadows render, and --shadows overrides them", "[cli][scene_file][shadows]") {
+  const std::string dir = CleanDir("scene-shadows");
+  // A box above a floor, lit from above: its shadow darkens the floor when shadows are on.
+  const auto scene = [&](const std::string& name, const std::string& shadows) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << R"({
+      "resolution": [64, 48], "technique": "texture",
+      "camera": {"eye": [0, 2.5, 1.5], "target": [0, 0, 0]}, "light": {"direction": [0, 1, 0.1]},
+      "objects": [{"shape": {"type": "quad", "size": 3}, "transform": {"rotate": {"axis": [1, 0, 0], "degrees": -90}}},
+                  {"shape": {"type": "cube", "size": 0.6}, "transform": {"translate": [0, 0.8, 0]}}],
+      "shadows": )" << shadows << "}";
+    return path;
+  };
+  const std::string on = scene("on.json", R"({"map_size": 256, "filter": 0})"), off = scene("off.json", "false");
+  const auto render = [&](const std::string& arguments, const std::string& out) {
+    const KnurlRun r = RunKnurl("render --scene " + arguments + " -o " + dir + "/" + out);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return ReadText(dir + "/" + out);
+  };
+  const std::string shadowed = render(on, "on.png"), plain = render(off, "off.png");
+  CHECK(shadowed != plain);
+  CHECK(render(on + " --shadows off", "on-off.png") == plain);
+  CHECK(render(off + " --shadows on --shadow-map-size 256 --shadow-filter 0", "off-on.png") == shadowed);
+}

@@ -210,7 +210,7 @@ TEST_CASE("every example scene file loads", "[scene_file][assets]") {
   CHECK(loaded >= 2);
 }
 
-TEST_CASE("the cobblestone example has a plain box with its own technique and a turntable",
+TEST_CASE("the cobblestone example has a plain box with its own technique, a turntable and shadows",
           "[scene_file]") {
   const Scene s = LoadSceneFile((kExamples / "cobblestone-floor.json").string());
   REQUIRE(s.objects.size() == 2);
@@ -221,6 +221,9 @@ TEST_CASE("the cobblestone example has a plain box with its own technique and a 
            1e-6f);  // the floor faces up
   CHECK(s.turntable.enabled);
   CHECK(s.turntable.frame_count == 120);
+  CHECK(s.shadows.enabled);  // the box casts its shadow on the floor
+  CHECK(s.shadows.map_size == 2048);
+  CHECK(s.shadows.filter == 2);
 }
 
 TEST_CASE("scene file errors name the file, the key and what was expected", "[scene_file]") {

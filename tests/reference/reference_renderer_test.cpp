@@ -1,0 +1,191 @@
+// The exact reference: analytic hits on constant height fields (a plane lifted by the scale, a
+// sphere grown by it), equality with the rasterized render on a flat field, convergence in the
+// march step, and clear errors for what it does not support.
+#include "reference/reference_renderer.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include "rasterizer/resolve.h"
+#include "reference/image_metrics.h"
+#include "scenes/builtin_scenes.h"
+#include "scenes/scene_camera.h"
+#include "scenes/scene_renderer.h"
+
+namespace knurl {
+namespace {
+
+using Catch::Matchers::Contains;
+
+std::shared_ptr<const Texture> ConstantHeight(uint8_t value) {
+  TextureLevel level{1, 1, {PackRgba8(value, 0, 0, 255)}};
+  return std::make_shared<Texture>(MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "constant"));
+}
+
+// The camera ray through pixel (x, y)'s centre, in double precision, as the test's own reference.
+struct Ray {
+  glm::dvec3 origin, direction;
+};
+Ray PixelRay(const Scene& scene, int width, int height, int x, int y) {
+  const glm::dmat4 inverse = glm::inverse(glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)));
+  const double nx = 2.0 * (x + 0.5) / width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / height;
+  const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1, 1), b = inverse * glm::dvec4(nx, ny, 1, 1);
+  const glm::dvec3 o = glm::dvec3(a) / a.w;
+  return {o, glm::normalize(glm::dvec3(b) / b.w - o)};
+}
+
+double WindowDepth(const Scene& scene, int width, int height, const glm::dvec3& p) {
+  const glm::dvec4 clip = glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)) * glm::dvec4(p, 1.0);
+  return clip.z / clip.w * 0.5 + 0.5;
+}
+
+double WrappedDistance(double a, double b) {
+  const double d = std::fabs(a - b);
+  return std::fabs(d - std::round(d));
+}
+
+}  // namespace
+
+TEST_CASE("reference hits a constant height field exactly where the lifted plane is", "[reference]") {
+  Scene scene = MakeBuiltinScene("quad");  // 2 x 2 world units, uv [0, 1], facing +z
+  scene.camera.eye = {0.4f, -0.3f, 1.6f};
+  SceneObject& quad = scene.objects.front();
+  quad.material.height = ConstantHeight(255);
+  quad.displacement.scale = 0.1f, quad.displacement.bias = 0.05f;  // surface at z = 0.15
+  ReferenceSettings settings;
+  settings.width = 48, settings.height = 32, settings.samples = 1;
+  const ReferenceImage image = RenderReference(scene, settings);
+  int checked = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const Ray ray = PixelRay(scene, image.width, image.height, x, y);
+      const glm::dvec3 p = ray.origin + ray.direction * ((0.15 - ray.origin.z) / ray.direction.z);
+      const glm::dvec2 uv(p.x / 2.0 + 0.5, p.y / 2.0 + 0.5);
+      const size_t i = static_cast<size_t>(y) * image.width + x;
+      const bool inside = uv.x > 0.0 && uv.x < 1.0 && uv.y > 0.0 && uv.y < 1.0;
+      // Pixels within 1e-3 of the patch's edge may go either way.
+      if (std::min({uv.x, uv.y, 1.0 - uv.x, 1.0 - uv.y}) < 1e-3) continue;
+      INFO("pixel " << x << ", " << y);
+      REQUIRE((image.object[i] == 0) == inside);
+      if (!inside) continue;
+      CHECK(std::fabs(image.uv[i].x - uv.x) < 1e-5);  // 1e-5 uv: 1% of a 1024 texel
+      CHECK(std::fabs(image.uv[i].y - uv.y) < 1e-5);
+      CHECK(std::fabs(image.depth[i] - WindowDepth(scene, image.width, image.height, p)) < 1e-6);
+      ++checked;
+    }
+  }
+  CHECK(checked > 500);
+}
+
+TEST_CASE("reference hits a constant height field on a sphere where the grown sphere is", "[reference]") {
+  Scene scene = MakeBuiltinScene("sphere");  // radius 1, uv repeats 4 x 2
+  SceneObject& sphere = scene.objects.front();
+  sphere.material.height = ConstantHeight(255);
+  sphere.displacement.scale = 0.05f, sphere.displacement.bias = 0.0f;  // radius 1.05
+  ReferenceSettings settings;
+  settings.width = 48, settings.height = 36, settings.samples = 1;
+  const ReferenceImage image = RenderReference(scene, settings);
+  int checked = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const Ray ray = PixelRay(scene, image.width, image.height, x, y);
+      const double b = glm::dot(ray.origin, ray.direction), c = glm::dot(ray.origin, ray.origin) - 1.05 * 1.05;
+      const double disc = b * b - c;
+      const size_t i = static_cast<size_t>(y) * image.width + x;
+      if (std::fabs(disc) < 1e-3) continue;  // grazing the silhouette: either way
+      INFO("pixel " << x << ", " << y);
+      REQUIRE((image.object[i] == 0) == (disc > 0.0));
+      if (disc <= 0.0) continue;
+      const glm::dvec3 p = ray.origin + ray.direction * (-b - std::sqrt(disc));
+      const glm::dvec3 n = p / 1.05;
+      double phi = std::atan2(n.x, n.z);
+      if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+      const glm::dvec2 uv(4.0 * phi / (2.0 * std::numbers::pi), 2.0 * (1.0 - std::acos(n.y) / std::numbers::pi));
+      CHECK(WrappedDistance(image.uv[i].x, uv.x) < 1e-4);
+      CHECK(std::fabs(image.uv[i].y - uv.y) < 1e-4);
+      CHECK(std::fabs(image.depth[i] - WindowDepth(scene, image.width, image.height, p)) < 1e-6);
+      ++checked;
+    }
+  }
+  CHECK(checked > 300);
+}
+
+TEST_CASE("on a flat height field the reference equals the rasterized render", "[reference]") {
+  // Close to the quad and tilted: every pixel magnifies the textures (LOD < 0), so the
+  // rasterizer's trilinear fetch is level 0 bilinear, as the reference's.
+  Scene scene = MakeBuiltinScene("quad");
+  scene.camera.eye = {0.1f, 0.05f, 0.15f};
+  scene.camera.target = {0.16f, 0.12f, 0.0f};
+  SceneObject& quad = scene.objects.front();
+  quad.material.normal.reset();  // the plain textured render: flat normal, albedo lit by Blinn-Phong
+  quad.displacement.scale = 0.0f, quad.displacement.bias = 0.0f;
+  constexpr int kWidth = 128, kHeight = 96;
+  RenderSettings raster;
+  raster.technique = Technique::kNormal;
+  raster.width = kWidth, raster.height = kHeight;
+  SceneRenderer scene_renderer(scene, raster);
+  Renderer renderer(1);
+  FrameBuffer frame(kWidth, kHeight);
+  scene_renderer.Render(renderer, frame);
+  const std::vector<float> rasterized = ResolveRgbaFloat(frame);
+  ReferenceSettings settings;
+  settings.width = kWidth, settings.height = kHeight, settings.samples = 1;
+  const ReferenceImage image = RenderReference(scene, settings);
+  float worst = 0.0f;
+  for (size_t i = 0; i < rasterized.size(); ++i) worst = std::max(worst, std::fabs(rasterized[i] - image.rgba[i]));
+  // The flat normal texel (128, 128, 255) decodes to 0.4% off the geometric normal, which the
+  // reference uses: at most ~0.01 of linear colour through diffuse and specular.
+  INFO("largest difference in linear colour: " << worst);
+  CHECK(worst < 0.01f);
+
+  settings.output = OutputChannel::kUv;
+  raster.output = OutputChannel::kUv;
+  SceneRenderer uv_renderer(scene, raster);
+  uv_renderer.Render(renderer, frame);
+  const std::vector<float> raster_uv = ResolveRgbaFloat(frame);
+  const ReferenceImage uv_image = RenderReference(scene, settings);
+  float worst_uv = 0.0f;
+  for (size_t i = 0; i < raster_uv.size(); i += 4) {
+    worst_uv = std::max({worst_uv, std::fabs(raster_uv[i] - uv_image.rgba[i]), std::fabs(raster_uv[i + 1] - uv_image.rgba[i + 1])});
+  }
+  INFO("largest uv difference: " << worst_uv);
+  CHECK(worst_uv < 1e-5f);  // 1% of a texel
+}
+
+TEST_CASE("reference converges: halving the march step changes bench-wall by little", "[reference]") {
+  Scene scene = MakeBuiltinScene("bench-wall");
+  ReferenceSettings coarse;
+  coarse.width = 192, coarse.height = 108, coarse.samples = 1;
+  ReferenceSettings fine = coarse;
+  fine.step_texels = coarse.step_texels / 2;  // twice the steps
+  const ReferenceImage a = RenderReference(scene, coarse), b = RenderReference(scene, fine);
+  const std::vector<uint8_t> pa = ReferenceRgba8(a, Encoding8::kLinear), pb = ReferenceRgba8(b, Encoding8::kLinear);
+  const double psnr = Psnr(pa, pb);
+  size_t moved = 0, covered = 0;
+  for (size_t i = 0; i < a.uv.size(); ++i) {
+    if (a.object[i] < 0 && b.object[i] < 0) continue;
+    ++covered;
+    moved += a.object[i] != b.object[i] || glm::length(a.uv[i] - b.uv[i]) * 1024.0f > 1.0f;
+  }
+  INFO("PSNR " << psnr << " dB; " << moved << " of " << covered << " pixels' uv moved by more than a texel");
+  CHECK(psnr > 45.0);
+  CHECK(moved * 200 < covered);  // under 0.5%
+}
+
+TEST_CASE("reference refuses shapes it cannot displace exactly, naming the object", "[reference]") {
+  for (const char* name : {"torus", "cube", "mirrored-quad"}) {
+    INFO(name);
+    Scene scene = MakeBuiltinScene(name);
+    ReferenceSettings settings;
+    settings.width = 16, settings.height = 16;
+    CHECK_THROWS_WITH(RenderReference(scene, settings),
+                      Contains("object '" + std::string(name) + "'") && Contains("neither a planar patch"));
+  }
+  Scene scene = MakeBuiltinScene("quad");
+  scene.objects.front().material.height.reset();
+  CHECK_THROWS_WITH(RenderReference(scene, {}), Contains("object 'quad' has no height map"));
+}
+
+}  // namespace knurl
