@@ -11,19 +11,20 @@ namespace knurl::cli {
 
 struct TechniqueQuality {
   std::string technique;
-  double ms;           // median frame time
-  size_t triangles;    // set up per frame
+  double ms;         // median frame time
+  size_t triangles;  // set up per frame
   double psnr_db;
   double ssim;
-  double uv_off;       // fraction in [0, 1]
+  double uv_off;  // fraction in [0, 1] of covered pixels more than uv_tolerance texels off
 };
 
 struct QualityReport {
   std::string scene;
   int width, height;
-  int reference_samples;       // rays per pixel
-  double reference_step;       // texels
+  int reference_samples;  // rays per pixel
+  double reference_step;  // texels
   double reference_seconds;
+  double uv_tolerance;  // texels
   std::vector<TechniqueQuality> rows;
 };
 

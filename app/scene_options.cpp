@@ -52,6 +52,10 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
   c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));
   c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(CLI::Range(-1.0f, 1.0f));
+  c.add_option("--displacement-bias", o.displacement_bias,
+               "displacement (and reference): offset of height 0 along the normal, world units; 0 rises above "
+               "the polygon, -scale sinks below it as the per-pixel searches assume")
+      ->check(CLI::Range(-1.0f, 1.0f));
   c.add_option("--min-layers", o.min_layers, "search layers head-on")->check(CLI::Range(1, 512));
   c.add_option("--max-layers", o.max_layers, "search layers at grazing angles")->check(CLI::Range(1, 512));
   c.add_option("--refine-steps", o.refine_steps, "relief binary refinement steps")->check(CLI::Range(0, 32));
@@ -140,6 +144,7 @@ Scene BuildScene(const SceneOptions& o) {
     if (o.height_scale) p.height_scale = object.displacement.scale = *o.height_scale;
     if (o.height_bias) p.height_bias = *o.height_bias;
     else if (o.height_scale) p.height_bias = -0.5f * *o.height_scale;
+    if (o.displacement_bias) object.displacement.bias = *o.displacement_bias;
     if (o.min_layers) p.min_layers = *o.min_layers;
     if (o.max_layers) p.max_layers = *o.max_layers;
     if (p.min_layers > p.max_layers) {

@@ -25,7 +25,7 @@ struct SceneOptions {
   std::optional<std::string> mesh, albedo, normal_map, height_map;
   std::optional<std::string> normal_space, normal_format, height_convention, self_shadow, lighting_space;
   bool normal_green_down = false;
-  std::optional<float> height_scale, height_bias, shadow_softness, dice_rate;
+  std::optional<float> height_scale, height_bias, displacement_bias, shadow_softness, dice_rate;
   std::optional<int> min_layers, max_layers, refine_steps;
   bool discard_outside_uv = false;
   bool depth_out = false;

@@ -9,7 +9,8 @@
 namespace knurl {
 
 HeightField::HeightField(const Texture& height, HeightConvention convention) {
-  if (height.levels.empty()) throw std::invalid_argument("height map '" + height.name + "' has no levels");
+  if (height.levels.empty())
+    throw std::invalid_argument("height map '" + height.name + "' has no levels");
   const TextureLevel& level = height.levels[0];
   width_ = level.width, height_ = level.height, wrap_ = height.wrap;
   power_of_two_ = (width_ & (width_ - 1)) == 0 && (height_ & (height_ - 1)) == 0;
@@ -26,7 +27,8 @@ float HeightField::Texel(int x, int y) const {
   if (wrap_ == WrapMode::kRepeat && power_of_two_) {  // the common case: masks, no division
     return values_[static_cast<size_t>(y & (height_ - 1)) * width_ + (x & (width_ - 1))];
   }
-  return values_[static_cast<size_t>(WrapTexelIndex(y, height_, wrap_)) * width_ + WrapTexelIndex(x, width_, wrap_)];
+  return values_[static_cast<size_t>(WrapTexelIndex(y, height_, wrap_)) * width_ +
+                 WrapTexelIndex(x, width_, wrap_)];
 }
 
 float HeightField::At(glm::vec2 uv) const {

@@ -4,9 +4,8 @@
 // surface `displacement` tessellates.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "techniques/surface_params.h"
 #include "techniques/texture.h"
@@ -21,7 +20,9 @@ class HeightField {
   float At(glm::vec2 uv) const;  // in [0, 1]; non-finite uv reads 0, as the displacement stage does
   int Width() const { return width_; }
   int Height() const { return height_; }
-  float Lowest() const { return lowest_; }  // extremes of the texels: bounds of every bilinear value
+  float Lowest() const {
+    return lowest_;
+  }  // extremes of the texels: bounds of every bilinear value
   float Highest() const { return highest_; }
 
  private:

@@ -1,16 +1,16 @@
 // Exact ray casting of a displaced height field S(uv) = B(uv) + N(uv) (h(uv) scale + bias) over a
 // base surface (base_surfaces.h). Along the ray the signed gap f(t) = height above the base -
 // (h(uv(t)) scale + bias) is positive above the surface and negative inside it. The ray is walked
-// in fine steps — each moving uv by at most `step_texels` level-0 texels, so no bump wider than that
-// is stepped over — from where it enters the displacement shell to where it leaves it; the first
-// step where f changes from positive to negative (entering the surface from outside, i.e. a front
-// face) brackets the hit, and bisection narrows the bracket to float precision (root refinement).
+// in fine steps — each moving uv by at most `step_texels` level-0 texels, so no bump wider than
+// that is stepped over — from where it enters the displacement shell to where it leaves it; the
+// first step where f changes from positive to negative (entering the surface from outside, i.e. a
+// front face) brackets the hit, and bisection narrows the bracket to float precision (root
+// refinement).
 #pragma once
 
 #include <algorithm>
-#include <optional>
-
 #include <glm/glm.hpp>
+#include <optional>
 
 #include "reference/base_surfaces.h"
 #include "reference/height_field.h"
@@ -21,8 +21,12 @@ struct Displacement {
   const HeightField* height;
   float scale, bias;  // offset along the base normal = h * scale + bias (world units)
   float Offset(glm::vec2 uv) const { return height->At(uv) * scale + bias; }
-  float Lowest() const { return std::min(height->Lowest() * scale, height->Highest() * scale) + bias; }
-  float Highest() const { return std::max(height->Lowest() * scale, height->Highest() * scale) + bias; }
+  float Lowest() const {
+    return std::min(height->Lowest() * scale, height->Highest() * scale) + bias;
+  }
+  float Highest() const {
+    return std::max(height->Lowest() * scale, height->Highest() * scale) + bias;
+  }
 };
 
 struct MarchHit {
@@ -41,8 +45,9 @@ constexpr int kRefineHalvings = 24;
 constexpr float kShellPad = 1e-5f;
 
 template <class Surface>
-std::optional<MarchHit> MarchHeightField(const Surface& surface, const Displacement& displacement, const glm::vec3& o,
-                                         const glm::vec3& d, RayInterval range, float step_texels) {
+std::optional<MarchHit> MarchHeightField(const Surface& surface, const Displacement& displacement,
+                                         const glm::vec3& o, const glm::vec3& d, RayInterval range,
+                                         float step_texels) {
   const float low = displacement.Lowest(), high = displacement.Highest();
   const float pad = kShellPad * (1.0f + high - low);
   const RayInterval t = surface.Clip(o, d, range, low - pad, high + pad);

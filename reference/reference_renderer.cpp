@@ -1,5 +1,7 @@
 #include "reference/reference_renderer.h"
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -7,13 +9,11 @@
 #include <stdexcept>
 #include <variant>
 
-#include <tbb/parallel_for.h>
-
+#include "rasterizer/raster_limits.h"
+#include "rasterizer/resolve.h"
 #include "reference/base_surfaces.h"
 #include "reference/height_field.h"
 #include "reference/height_field_march.h"
-#include "rasterizer/raster_limits.h"
-#include "rasterizer/resolve.h"
 #include "scenes/scene_camera.h"
 #include "techniques/surface_geometry.h"
 #include "techniques/texture_sampler_reference.h"
@@ -35,7 +35,8 @@ struct MeshHit {
   glm::vec3 normal;
 };
 
-bool RayMeetsBox(const glm::vec3& o, const glm::vec3& d, RayInterval t, const glm::vec3& lo, const glm::vec3& hi) {
+bool RayMeetsBox(const glm::vec3& o, const glm::vec3& d, RayInterval t, const glm::vec3& lo,
+                 const glm::vec3& hi) {
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0.0f) {
       if (o[a] < lo[a] || o[a] > hi[a]) return false;
@@ -48,10 +49,13 @@ bool RayMeetsBox(const glm::vec3& o, const glm::vec3& d, RayInterval t, const gl
   return t.t0 <= t.t1;
 }
 
-std::optional<MeshHit> IntersectPlainMesh(const PlainMesh& m, const glm::vec3& o, const glm::vec3& d, RayInterval range) {
+std::optional<MeshHit> IntersectPlainMesh(const PlainMesh& m, const glm::vec3& o,
+                                          const glm::vec3& d, RayInterval range) {
   if (!RayMeetsBox(o, d, range, m.lo, m.hi)) return std::nullopt;
   std::optional<MeshHit> best;
-  const auto varying = [&](uint32_t i, int first) { return m.vertices.varyings.data() + size_t{i} * kSurfaceVaryingCount + first; };
+  const auto varying = [&](uint32_t i, int first) {
+    return m.vertices.varyings.data() + size_t{i} * kSurfaceVaryingCount + first;
+  };
   for (size_t k = 0; k + 2 < m.indices.size(); k += 3) {
     const uint32_t i0 = m.indices[k], i1 = m.indices[k + 1], i2 = m.indices[k + 2];
     const glm::vec3 p0 = m.vertices.positions[i0];
@@ -70,7 +74,8 @@ std::optional<MeshHit> IntersectPlainMesh(const PlainMesh& m, const glm::vec3& o
     const float b0 = 1.0f - b1 - b2;
     MeshHit hit{t, {}, {}};
     for (int c = 0; c < 2; ++c) {
-      hit.uv[c] = b0 * varying(i0, kVaryingUv)[c] + b1 * varying(i1, kVaryingUv)[c] + b2 * varying(i2, kVaryingUv)[c];
+      hit.uv[c] = b0 * varying(i0, kVaryingUv)[c] + b1 * varying(i1, kVaryingUv)[c] +
+                  b2 * varying(i2, kVaryingUv)[c];
     }
     for (int c = 0; c < 3; ++c) {
       hit.normal[c] = b0 * varying(i0, kVaryingNormal)[c] + b1 * varying(i1, kVaryingNormal)[c] +
@@ -103,7 +108,9 @@ struct SurfaceHit {
 // on the side of the base normal. Degenerate (a sphere's pole): the base normal.
 template <class Surface>
 glm::vec3 DisplacedNormal(const Surface& s, const Displacement& disp, glm::vec2 uv) {
-  const auto point = [&](glm::vec2 at) { return s.BasePoint(at) + s.BaseNormal(at) * disp.Offset(at); };
+  const auto point = [&](glm::vec2 at) {
+    return s.BasePoint(at) + s.BaseNormal(at) * disp.Offset(at);
+  };
   const glm::vec2 du(1.0f / disp.height->Width(), 0.0f), dv(0.0f, 1.0f / disp.height->Height());
   glm::vec3 n = glm::cross(point(uv + du) - point(uv - du), point(uv + dv) - point(uv - dv));
   const glm::vec3 base = s.BaseNormal(uv);
@@ -115,7 +122,8 @@ glm::vec3 DisplacedNormal(const Surface& s, const Displacement& disp, glm::vec2 
 
 class Tracer {
  public:
-  Tracer(const Scene& scene, const ReferenceSettings& settings) : scene_(scene), settings_(settings) {
+  Tracer(const Scene& scene, const ReferenceSettings& settings)
+      : scene_(scene), settings_(settings) {
     for (const SceneObject& object : scene.objects) objects_.push_back(Prepare(object));
   }
 
@@ -124,18 +132,22 @@ class Tracer {
     for (size_t i = 0; i < objects_.size(); ++i) {
       const TracedObject& obj = objects_[i];
       const RayInterval range{0.0f, best ? best->t : t_far};
-      std::visit([&](const auto& shape) {
-        using Shape = std::decay_t<decltype(shape)>;
-        if constexpr (std::is_same_v<Shape, PlainMesh>) {
-          if (const auto hit = IntersectPlainMesh(shape, o, d, range)) {
-            best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv, hit->normal};
-          }
-        } else {
-          if (const auto hit = MarchHeightField(shape, obj.displacement, o, d, range, settings_.step_texels)) {
-            best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv, DisplacedNormal(shape, obj.displacement, hit->uv)};
-          }
-        }
-      }, obj.shape);
+      std::visit(
+          [&](const auto& shape) {
+            using Shape = std::decay_t<decltype(shape)>;
+            if constexpr (std::is_same_v<Shape, PlainMesh>) {
+              if (const auto hit = IntersectPlainMesh(shape, o, d, range)) {
+                best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv, hit->normal};
+              }
+            } else {
+              if (const auto hit = MarchHeightField(shape, obj.displacement, o, d, range,
+                                                    settings_.step_texels)) {
+                best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv,
+                                  DisplacedNormal(shape, obj.displacement, hit->uv)};
+              }
+            }
+          },
+          obj.shape);
     }
     return best;
   }
@@ -144,20 +156,26 @@ class Tracer {
   glm::vec3 Shade(const SurfaceHit& hit, const glm::vec3& position, const glm::vec3& eye) const {
     const TracedObject& obj = objects_[hit.object];
     const Lighting& light = scene_.light;
-    const glm::vec3 albedo = obj.albedo ? glm::vec3(SampleBilinear(*obj.albedo, 0, hit.uv)) : glm::vec3(1.0f);
+    const glm::vec3 albedo =
+        obj.albedo ? glm::vec3(SampleBilinear(*obj.albedo, 0, hit.uv)) : glm::vec3(1.0f);
     const float n_dot_l = glm::dot(hit.normal, light.direction);
     const float diffuse = std::max(n_dot_l, 0.0f);
     if (obj.texture_shading) return albedo * (obj.diffuse_only ? diffuse : diffuse + light.ambient);
     // Blinn-Phong of bench-spec section 1.
     const glm::vec3 h = glm::normalize(light.direction + glm::normalize(eye - position));
-    const float spec = n_dot_l > 0.0f ? std::pow(std::max(glm::dot(hit.normal, h), 0.0f), light.shininess) * light.specular : 0.0f;
+    const float spec =
+        n_dot_l > 0.0f
+            ? std::pow(std::max(glm::dot(hit.normal, h), 0.0f), light.shininess) * light.specular
+            : 0.0f;
     return albedo * (light.ambient + diffuse) * light.color + spec * light.color;
   }
 
   glm::vec2 TexelsOf(size_t object) const {
     const TracedObject& obj = objects_[object];
-    if (obj.height) return {static_cast<float>(obj.height->Width()), static_cast<float>(obj.height->Height())};
-    if (obj.albedo) return {static_cast<float>(obj.albedo->Width()), static_cast<float>(obj.albedo->Height())};
+    if (obj.height)
+      return {static_cast<float>(obj.height->Width()), static_cast<float>(obj.height->Height())};
+    if (obj.albedo)
+      return {static_cast<float>(obj.albedo->Width()), static_cast<float>(obj.albedo->Height())};
     return {1.0f, 1.0f};
   }
 
@@ -169,28 +187,35 @@ class Tracer {
     if (object.technique == Technique::kTexture) {
       t.texture_shading = true;
       t.diffuse_only = scene_.linear_output;  // as the scene renderer sets it for bench-spec T
-      PlainMesh mesh{std::move(vertices), object.mesh->indices, glm::vec3(1e30f), glm::vec3(-1e30f)};
-      for (const glm::vec3& p : mesh.vertices.positions) mesh.lo = glm::min(mesh.lo, p), mesh.hi = glm::max(mesh.hi, p);
+      PlainMesh mesh{std::move(vertices), object.mesh->indices, glm::vec3(1e30f),
+                     glm::vec3(-1e30f)};
+      for (const glm::vec3& p : mesh.vertices.positions)
+        mesh.lo = glm::min(mesh.lo, p), mesh.hi = glm::max(mesh.hi, p);
       t.shape = std::move(mesh);
       return t;
     }
     const std::string what = "reference: object '" + object.name + "'";
     if (object.technique) {
-      throw std::invalid_argument(what + " is drawn with technique '" + std::string(InfoOf(*object.technique).name) +
-                                  "'; the reference displaces objects of the scene's technique and traces 'texture' ones");
+      throw std::invalid_argument(
+          what + " is drawn with technique '" + std::string(InfoOf(*object.technique).name) +
+          "'; the reference displaces objects of the scene's technique and traces 'texture' ones");
     }
-    if (!object.material.height) throw std::invalid_argument(what + " has no height map to displace");
-    if (!object.mesh->HasUvs()) throw std::invalid_argument(what + ": mesh '" + object.mesh->name + "' has no uvs");
+    if (!object.material.height)
+      throw std::invalid_argument(what + " has no height map to displace");
+    if (!object.mesh->HasUvs())
+      throw std::invalid_argument(what + ": mesh '" + object.mesh->name + "' has no uvs");
     if (auto plane = PlanarPatch::Fit(vertices, object.mesh->indices)) {
       t.shape = *plane;
     } else if (auto sphere = UvSphere::Fit(vertices, object.model)) {
       t.shape = *sphere;
     } else {
-      throw std::invalid_argument(what + ": mesh '" + object.mesh->name +
-                                  "' is neither a planar patch covering its uv rectangle nor a UV sphere; the "
-                                  "reference supports those two (not cube, torus, mirrored-quad or loaded meshes)");
+      throw std::invalid_argument(
+          what + ": mesh '" + object.mesh->name +
+          "' is neither a planar patch covering its uv rectangle nor a UV sphere; the "
+          "reference supports those two (not cube, torus, mirrored-quad or loaded meshes)");
     }
-    t.height = std::make_shared<HeightField>(*object.material.height, object.material.params.height_convention);
+    t.height = std::make_shared<HeightField>(*object.material.height,
+                                             object.material.params.height_convention);
     t.displacement = {t.height.get(), object.displacement.scale, object.displacement.bias};
     return t;
   }
@@ -207,7 +232,8 @@ struct CameraRay {
   float length;  // to the far plane
 };
 
-CameraRay RayThrough(const glm::dmat4& inverse_view_projection, double x, double y, int width, int height) {
+CameraRay RayThrough(const glm::dmat4& inverse_view_projection, double x, double y, int width,
+                     int height) {
   const double nx = 2.0 * x / width - 1.0, ny = 1.0 - 2.0 * y / height;
   const glm::dvec4 n = inverse_view_projection * glm::dvec4(nx, ny, -1.0, 1.0);
   const glm::dvec4 f = inverse_view_projection * glm::dvec4(nx, ny, 1.0, 1.0);
@@ -218,8 +244,10 @@ CameraRay RayThrough(const glm::dmat4& inverse_view_projection, double x, double
 
 }  // namespace
 
-ReferenceImage RenderReference(const Scene& scene, const ReferenceSettings& settings, const ReferenceProgress& progress) {
-  if (settings.samples < 1 || settings.samples > 16) throw std::invalid_argument("reference: samples must be in 1..16");
+ReferenceImage RenderReference(const Scene& scene, const ReferenceSettings& settings,
+                               const ReferenceProgress& progress) {
+  if (settings.samples < 1 || settings.samples > 16)
+    throw std::invalid_argument("reference: samples must be in 1..16");
   if (!(settings.step_texels >= 0.01f && settings.step_texels <= 4.0f)) {
     throw std::invalid_argument("reference: step must be in 0.01..4 texels");
   }
@@ -227,16 +255,19 @@ ReferenceImage RenderReference(const Scene& scene, const ReferenceSettings& sett
   image.width = settings.width > 0 ? settings.width : scene.width;
   image.height = settings.height > 0 ? settings.height : scene.height;
   if (image.width > kMaxViewportSize || image.height > kMaxViewportSize) {
-    throw std::invalid_argument("reference: image larger than " + std::to_string(kMaxViewportSize) + " pixels");
+    throw std::invalid_argument("reference: image larger than " + std::to_string(kMaxViewportSize) +
+                                " pixels");
   }
   const Tracer tracer(scene, settings);
-  for (size_t i = 0; i < scene.objects.size(); ++i) image.object_texels.push_back(tracer.TexelsOf(i));
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    image.object_texels.push_back(tracer.TexelsOf(i));
   const size_t pixels = static_cast<size_t>(image.width) * image.height;
   image.rgba.resize(pixels * 4);
   image.uv.assign(pixels, glm::vec2(0.0f));
   image.depth.assign(pixels, 1.0f);
   image.object.assign(pixels, -1);
-  const glm::mat4 view_projection = ViewProjectionAtFrame(scene, image.width, image.height, settings.frame);
+  const glm::mat4 view_projection =
+      ViewProjectionAtFrame(scene, image.width, image.height, settings.frame);
   const glm::dmat4 inverse = glm::inverse(glm::dmat4(view_projection));
   const glm::vec3 eye = EyeAtFrame(scene, settings.frame);
   const int n = settings.samples;
@@ -255,19 +286,28 @@ ReferenceImage RenderReference(const Scene& scene, const ReferenceSettings& sett
         image.depth[pixel] = clip.z / clip.w * 0.5f + 0.5f;
         image.object[pixel] = hit->object;
         switch (settings.output) {
-          case OutputChannel::kColor: break;
-          case OutputChannel::kDepth: out = glm::vec4(glm::vec3(image.depth[pixel]), 1.0f); break;
-          case OutputChannel::kNormal: out = glm::vec4(hit->normal, 1.0f); break;
-          case OutputChannel::kUv: out = glm::vec4(hit->uv, 0.0f, 1.0f); break;
+          case OutputChannel::kColor:
+            break;
+          case OutputChannel::kDepth:
+            out = glm::vec4(glm::vec3(image.depth[pixel]), 1.0f);
+            break;
+          case OutputChannel::kNormal:
+            out = glm::vec4(hit->normal, 1.0f);
+            break;
+          case OutputChannel::kUv:
+            out = glm::vec4(hit->uv, 0.0f, 1.0f);
+            break;
         }
       }
       if (settings.output == OutputChannel::kColor) {
         glm::vec3 sum(0.0f);
         for (int sy = 0; sy < n; ++sy) {
           for (int sx = 0; sx < n; ++sx) {
-            const CameraRay ray = RayThrough(inverse, x + (sx + 0.5) / n, y + (sy + 0.5) / n, image.width, image.height);
+            const CameraRay ray = RayThrough(inverse, x + (sx + 0.5) / n, y + (sy + 0.5) / n,
+                                             image.width, image.height);
             const auto hit = tracer.Trace(ray.origin, ray.direction, ray.length);
-            sum += hit ? tracer.Shade(*hit, ray.origin + hit->t * ray.direction, eye) : glm::vec3(scene.clear_color);
+            sum += hit ? tracer.Shade(*hit, ray.origin + hit->t * ray.direction, eye)
+                       : glm::vec3(scene.clear_color);
           }
         }
         out = glm::vec4(sum / static_cast<float>(n * n), 1.0f);
@@ -286,7 +326,8 @@ std::vector<uint8_t> ReferenceRgba8(const ReferenceImage& image, Encoding8 encod
   std::vector<uint8_t> bytes(image.rgba.size());
   for (size_t i = 0; i < bytes.size(); ++i) {
     const bool colour = i % 4 != 3;  // alpha is never sRGB-encoded
-    bytes[i] = encoding == Encoding8::kSrgb && colour ? LinearToSrgb8(image.rgba[i]) : ToUnorm8(image.rgba[i]);
+    bytes[i] = encoding == Encoding8::kSrgb && colour ? LinearToSrgb8(image.rgba[i])
+                                                      : ToUnorm8(image.rgba[i]);
   }
   return bytes;
 }

@@ -14,7 +14,8 @@ float WrappedDistance(float a, float b) {
 
 }  // namespace
 
-UvAgreement CompareUv(const ReferenceImage& reference, std::span<const float> uv_rgba, std::span<const float> depth) {
+UvAgreement CompareUv(const ReferenceImage& reference, std::span<const float> uv_rgba,
+                      std::span<const float> depth, float tolerance) {
   const size_t pixels = reference.object.size();
   if (uv_rgba.size() != pixels * 4 || depth.size() != pixels) {
     throw std::invalid_argument("uv comparison: the image and the reference differ in size");
@@ -30,8 +31,8 @@ UvAgreement CompareUv(const ReferenceImage& reference, std::span<const float> uv
     }
     const glm::vec2 texels = reference.object_texels[reference.object[i]];
     const glm::vec2 exact = reference.uv[i];
-    const bool far = WrappedDistance(uv_rgba[4 * i], exact.x) * texels.x > 1.0f ||
-                     WrappedDistance(uv_rgba[4 * i + 1], exact.y) * texels.y > 1.0f;
+    const bool far = WrappedDistance(uv_rgba[4 * i], exact.x) * texels.x > tolerance ||
+                     WrappedDistance(uv_rgba[4 * i + 1], exact.y) * texels.y > tolerance;
     a.off += far;
   }
   return a;

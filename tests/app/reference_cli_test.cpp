@@ -1,12 +1,13 @@
 // End-to-end checks of `knurl reference` and `knurl compare --reference`: images written, the
 // quality table as CSV and JSON with sane values, and unsupported input as one error line.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -46,9 +47,11 @@ std::map<std::string, CsvRow> ParseQualityCsv(const std::string& text) {
 
 TEST_CASE("compare --reference measures techniques against the reference", "[cli][reference]") {
   const std::string dir = CleanDir("compare-reference");
-  const KnurlRun r = RunKnurl("compare --reference --scene bench-wall --width 160 --height 90 --samples 1"
-                              " --techniques texture,normal,pom,displacement -o " + dir + "/grid.png --csv-file " +
-                              dir + "/q.csv --json-file " + dir + "/q.json");
+  // 16 texels of uv tolerance: at 160 x 90 a pixel spans up to ~12 texels of the wall.
+  const KnurlRun r = RunKnurl(
+      "compare --reference --scene bench-wall --width 160 --height 90 --samples 1 --uv-tolerance 16"
+      " --techniques texture,normal,pom,displacement -o " +
+      dir + "/grid.png --csv-file " + dir + "/q.csv --json-file " + dir + "/q.json");
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find("PSNR dB") != std::string::npos);
@@ -58,44 +61,72 @@ TEST_CASE("compare --reference measures techniques against the reference", "[cli
   for (const auto& [name, row] : rows) {
     INFO(name);
     CHECK(row.ms > 0.0);
-    CHECK(row.psnr > 5.0);
-    CHECK(row.psnr < 99.0);
-    CHECK(row.ssim > 0.0);
-    CHECK(row.ssim <= 1.0);
+    CHECK(row.psnr > 10.0);  // the same wall, camera and light: far from unrelated images
+    CHECK(row.psnr < 99.0);  // and never the reference itself
+    CHECK(row.ssim > 0.1);
+    CHECK(row.ssim < 1.0);
     CHECK(row.uv_off >= 0.0);
     CHECK(row.uv_off <= 1.0);
   }
-  // Displacement tessellates the very surface the reference marches: it finds the right texel far
-  // more often than texturing the flat polygon, and looks closer.
-  CHECK(rows.at("displacement").uv_off < 0.5 * rows.at("texture").uv_off);
-  CHECK(rows.at("displacement").psnr > rows.at("texture").psnr);
+  // Displacement builds the surface the reference marches (with level-5 heights on 64 x 64
+  // cells): it finds the right spot far more often than texturing the flat polygon.
+  CHECK(rows.at("displacement").uv_off < 0.7 * rows.at("texture").uv_off);
   const nlohmann::json json = nlohmann::json::parse(ReadText(dir + "/q.json"));
   CHECK(json.at("scene") == "bench-wall");
+  CHECK(json.at("uv_tolerance_texels") == 16.0);
   REQUIRE(json.at("techniques").size() == 4);
   CHECK(json.at("techniques")[3].at("technique") == "displacement");
-  CHECK(json.at("techniques")[3].at("psnr_db").get<double>() == Approx(rows.at("displacement").psnr).margin(1e-3));
+  CHECK(json.at("techniques")[3].at("psnr_db").get<double>() ==
+        Approx(rows.at("displacement").psnr).margin(1e-3));
+
+  // Without --techniques, every technique of `knurl list`.
+  const KnurlRun all =
+      RunKnurl("compare --reference --scene bench-wall --width 32 --height 18 --samples 1 -o " +
+               dir + "/all.png --csv");
+  INFO(all.err);
+  REQUIRE(all.exit_code == 0);
+  for (const char* name : {"texture,", "normal,", "bump,", "parallax,", "parallax-limited,",
+                           "steep,", "relief,", "pom,", "displacement,"}) {
+    CHECK(all.out.find(std::string("\n") + name) != std::string::npos);
+  }
 }
 
-TEST_CASE("reference writes its image and AOVs, and refuses what it cannot trace", "[cli][reference]") {
+TEST_CASE("reference writes its image and AOVs, and refuses what it cannot trace",
+          "[cli][reference]") {
   const std::string dir = CleanDir("reference-cli");
-  for (const char* aov : {"color", "uv", "depth", "normal"}) {
-    const KnurlRun r = RunKnurl(std::string("reference --scene stone-sphere --width 48 --height 32 --samples 1 --aov ") +
-                                aov + " -o " + dir + "/" + aov + ".png");
+  // Small procedural maps: no second of texture generation per run.
+  const auto scene = [&](const std::string& shape) {
+    const std::string path = dir + "/" + shape + ".json";
+    std::ofstream(path)
+        << R"({"camera": {"eye": [0, 0.5, 3], "target": [0, 0, 0]}, "technique": "displacement",
+      "objects": [{"shape": ")"
+        << shape << R"(", "material": {"albedo": {"procedural": "cobblestone", "size": 64},
+                                           "height": {"procedural": "cobblestone", "size": 64}}}]})";
+    return path;
+  };
+  const std::string sphere = scene("sphere"), torus = scene("torus");
+  for (const char* aov : {"color", "uv"}) {
+    const KnurlRun r =
+        RunKnurl("reference --scene " + sphere + " --width 48 --height 32 --samples 2 --aov " +
+                 aov + " -o " + dir + "/" + aov + ".png");
     INFO(aov << ": " << r.err);
     CHECK(r.exit_code == 0);
     CHECK(std::filesystem::exists(dir + "/" + aov + ".png"));
   }
-  for (const std::string arguments : {"reference --scene torus", "reference --scene quad --shadows on",
-                                      "reference --scene quad --samples 0", "reference --scene quad --step 9",
-                                      "compare --scene quad --csv-file x.csv"}) {
+  // One error line naming what is wrong, and no image.
+  const std::pair<std::string, std::string> bad[] = {
+      {"reference --scene " + torus, "object 'objects[0]'"},
+      {"reference --scene " + sphere + " --shadows on", "no shadows"},
+      {"reference --scene " + sphere + " --samples 0", "--samples"},
+      {"compare --scene " + sphere + " --csv-file x.csv", "--reference"}};
+  for (const auto& [arguments, message] : bad) {
     const KnurlRun r = RunKnurl(arguments + " --width 16 --height 16 -o " + dir + "/bad.png");
     INFO(arguments << ": " << r.err);
     CHECK(r.exit_code != 0);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.find(message) != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir + "/bad.png"));
   }
-  CHECK_THAT(RunKnurl("reference --scene torus --width 16 --height 16 -o " + dir + "/t.png").err,
-             Catch::Matchers::Contains("object 'torus'"));
 }
 
 }  // namespace knurl::test

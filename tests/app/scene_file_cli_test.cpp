@@ -135,8 +135,6 @@ TEST_CASE("a scene file error on the command line is one line naming file and ke
   CHECK(r.err.find("camera.fvo: unknown key") != std::string::npos);
 }
 
-}  // namespace knurl::test
-
 TEST_CASE("a scene file's shadows render, and --shadows overrides them", "[cli][scene_file][shadows]") {
   const std::string dir = CleanDir("scene-shadows");
   // A box above a floor, lit from above: its shadow darkens the floor when shadows are on.
@@ -162,3 +160,5 @@ TEST_CASE("a scene file's shadows render, and --shadows overrides them", "[cli][
   CHECK(render(on + " --shadows off", "on-off.png") == plain);
   CHECK(render(off + " --shadows on --shadow-map-size 256 --shadow-filter 0", "off-on.png") == shadowed);
 }
+
+}  // namespace knurl::test

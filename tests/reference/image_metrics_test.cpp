@@ -24,7 +24,7 @@ TEST_CASE("PSNR of identical, offset and alpha-only different images", "[metrics
   for (uint8_t& v : a) v = static_cast<uint8_t>(rng() % 200);
   CHECK(Psnr(a, a) == 99.0);
   std::vector<uint8_t> b = a;
-  for (size_t i = 0; i < b.size(); ++i) b[i] += (i % 4 == 3) ? 50 : 1;  // alpha is ignored
+  for (size_t i = 0; i < b.size(); ++i) b[i] += (i % 4 == 3) ? 50 : 1;           // alpha is ignored
   CHECK(Psnr(a, b) == Approx(10.0 * std::log10(255.0 * 255.0)).epsilon(1e-12));  // MSE 1: 48.13 dB
 }
 
@@ -41,7 +41,8 @@ TEST_CASE("SSIM is 1 for identical images and the luminance term for flat ones",
   std::vector<uint8_t> negative = a;
   for (size_t i = 0; i < negative.size(); ++i) negative[i] = (i % 4 == 3) ? a[i] : 255 - a[i];
   CHECK(Ssim(a, negative, 40, 30) < 0.0);
-  CHECK_THROWS(Ssim(Flat(10, 20, 0), Flat(10, 20, 0), 10, 20));  // narrower than the 11-pixel window
+  CHECK_THROWS(
+      Ssim(Flat(10, 20, 0), Flat(10, 20, 0), 10, 20));  // narrower than the 11-pixel window
 }
 
 }  // namespace knurl

@@ -21,7 +21,8 @@ using Catch::Matchers::Contains;
 
 std::shared_ptr<const Texture> ConstantHeight(uint8_t value) {
   TextureLevel level{1, 1, {PackRgba8(value, 0, 0, 255)}};
-  return std::make_shared<Texture>(MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "constant"));
+  return std::make_shared<Texture>(
+      MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "constant"));
 }
 
 // The camera ray through pixel (x, y)'s centre, in double precision, as the test's own reference.
@@ -29,7 +30,8 @@ struct Ray {
   glm::dvec3 origin, direction;
 };
 Ray PixelRay(const Scene& scene, int width, int height, int x, int y) {
-  const glm::dmat4 inverse = glm::inverse(glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)));
+  const glm::dmat4 inverse =
+      glm::inverse(glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)));
   const double nx = 2.0 * (x + 0.5) / width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / height;
   const glm::dvec4 a = inverse * glm::dvec4(nx, ny, -1, 1), b = inverse * glm::dvec4(nx, ny, 1, 1);
   const glm::dvec3 o = glm::dvec3(a) / a.w;
@@ -37,7 +39,8 @@ Ray PixelRay(const Scene& scene, int width, int height, int x, int y) {
 }
 
 double WindowDepth(const Scene& scene, int width, int height, const glm::dvec3& p) {
-  const glm::dvec4 clip = glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)) * glm::dvec4(p, 1.0);
+  const glm::dvec4 clip =
+      glm::dmat4(ViewProjectionAtFrame(scene, width, height, 0)) * glm::dvec4(p, 1.0);
   return clip.z / clip.w * 0.5 + 0.5;
 }
 
@@ -48,7 +51,8 @@ double WrappedDistance(double a, double b) {
 
 }  // namespace
 
-TEST_CASE("reference hits a constant height field exactly where the lifted plane is", "[reference]") {
+TEST_CASE("reference hits a constant height field exactly where the lifted plane is",
+          "[reference]") {
   Scene scene = MakeBuiltinScene("quad");  // 2 x 2 world units, uv [0, 1], facing +z
   scene.camera.eye = {0.4f, -0.3f, 1.6f};
   SceneObject& quad = scene.objects.front();
@@ -79,7 +83,8 @@ TEST_CASE("reference hits a constant height field exactly where the lifted plane
   CHECK(checked > 500);
 }
 
-TEST_CASE("reference hits a constant height field on a sphere where the grown sphere is", "[reference]") {
+TEST_CASE("reference hits a constant height field on a sphere where the grown sphere is",
+          "[reference]") {
   Scene scene = MakeBuiltinScene("sphere");  // radius 1, uv repeats 4 x 2
   SceneObject& sphere = scene.objects.front();
   sphere.material.height = ConstantHeight(255);
@@ -91,7 +96,8 @@ TEST_CASE("reference hits a constant height field on a sphere where the grown sp
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const Ray ray = PixelRay(scene, image.width, image.height, x, y);
-      const double b = glm::dot(ray.origin, ray.direction), c = glm::dot(ray.origin, ray.origin) - 1.05 * 1.05;
+      const double b = glm::dot(ray.origin, ray.direction),
+                   c = glm::dot(ray.origin, ray.origin) - 1.05 * 1.05;
       const double disc = b * b - c;
       const size_t i = static_cast<size_t>(y) * image.width + x;
       if (std::fabs(disc) < 1e-3) continue;  // grazing the silhouette: either way
@@ -102,7 +108,8 @@ TEST_CASE("reference hits a constant height field on a sphere where the grown sp
       const glm::dvec3 n = p / 1.05;
       double phi = std::atan2(n.x, n.z);
       if (phi < 0.0) phi += 2.0 * std::numbers::pi;
-      const glm::dvec2 uv(4.0 * phi / (2.0 * std::numbers::pi), 2.0 * (1.0 - std::acos(n.y) / std::numbers::pi));
+      const glm::dvec2 uv(4.0 * phi / (2.0 * std::numbers::pi),
+                          2.0 * (1.0 - std::acos(n.y) / std::numbers::pi));
       CHECK(WrappedDistance(image.uv[i].x, uv.x) < 1e-4);
       CHECK(std::fabs(image.uv[i].y - uv.y) < 1e-4);
       CHECK(std::fabs(image.depth[i] - WindowDepth(scene, image.width, image.height, p)) < 1e-6);
@@ -116,10 +123,15 @@ TEST_CASE("on a flat height field the reference equals the rasterized render", "
   // Close to the quad and tilted: every pixel magnifies the textures (LOD < 0), so the
   // rasterizer's trilinear fetch is level 0 bilinear, as the reference's.
   Scene scene = MakeBuiltinScene("quad");
-  scene.camera.eye = {0.1f, 0.05f, 0.15f};
-  scene.camera.target = {0.16f, 0.12f, 0.0f};
+  scene.camera.eye = {0.1f, 0.05f, 0.08f};  // a pixel: under 0.8 texel of the 2-unit, 1024-texel quad
+  scene.camera.target = {0.12f, 0.07f, 0.0f};
   SceneObject& quad = scene.objects.front();
-  quad.material.normal.reset();  // the plain textured render: flat normal, albedo lit by Blinn-Phong
+  // The plain textured render: no normal map (the renderer's flat texel), albedo lit by the light.
+  quad.material.normal.reset();
+  // The flat texel (128, 128, 255) decodes 0.2 degrees off the geometric normal, which the
+  // reference uses; a 32nd-power highlight turns that into up to 0.04 of colour, so the test
+  // compares ambient + diffuse, where it is at most 0.004 of the albedo (0.0005 measured).
+  scene.light.specular = 0.0f;
   quad.displacement.scale = 0.0f, quad.displacement.bias = 0.0f;
   constexpr int kWidth = 128, kHeight = 96;
   RenderSettings raster;
@@ -134,11 +146,16 @@ TEST_CASE("on a flat height field the reference equals the rasterized render", "
   settings.width = kWidth, settings.height = kHeight, settings.samples = 1;
   const ReferenceImage image = RenderReference(scene, settings);
   float worst = 0.0f;
-  for (size_t i = 0; i < rasterized.size(); ++i) worst = std::max(worst, std::fabs(rasterized[i] - image.rgba[i]));
-  // The flat normal texel (128, 128, 255) decodes to 0.4% off the geometric normal, which the
-  // reference uses: at most ~0.01 of linear colour through diffuse and specular.
-  INFO("largest difference in linear colour: " << worst);
-  CHECK(worst < 0.01f);
+  size_t worst_at = 0;
+  for (size_t i = 0; i < rasterized.size(); ++i) {
+    const float d = std::fabs(rasterized[i] - image.rgba[i]);
+    if (d > worst) worst = d, worst_at = i;
+  }
+  INFO("largest difference in linear colour: " << worst << " at pixel " << worst_at / 4 % kWidth << ", "
+                                               << worst_at / 4 / kWidth << " channel " << worst_at % 4 << ": "
+                                               << rasterized[worst_at] << " rasterized, " << image.rgba[worst_at]
+                                               << " reference");
+  CHECK(worst < 0.002f);
 
   settings.output = OutputChannel::kUv;
   raster.output = OutputChannel::kUv;
@@ -148,20 +165,23 @@ TEST_CASE("on a flat height field the reference equals the rasterized render", "
   const ReferenceImage uv_image = RenderReference(scene, settings);
   float worst_uv = 0.0f;
   for (size_t i = 0; i < raster_uv.size(); i += 4) {
-    worst_uv = std::max({worst_uv, std::fabs(raster_uv[i] - uv_image.rgba[i]), std::fabs(raster_uv[i + 1] - uv_image.rgba[i + 1])});
+    worst_uv = std::max({worst_uv, std::fabs(raster_uv[i] - uv_image.rgba[i]),
+                         std::fabs(raster_uv[i + 1] - uv_image.rgba[i + 1])});
   }
   INFO("largest uv difference: " << worst_uv);
   CHECK(worst_uv < 1e-5f);  // 1% of a texel
 }
 
-TEST_CASE("reference converges: halving the march step changes bench-wall by little", "[reference]") {
+TEST_CASE("reference converges: halving the march step changes bench-wall by little",
+          "[reference]") {
   Scene scene = MakeBuiltinScene("bench-wall");
   ReferenceSettings coarse;
   coarse.width = 192, coarse.height = 108, coarse.samples = 1;
   ReferenceSettings fine = coarse;
   fine.step_texels = coarse.step_texels / 2;  // twice the steps
   const ReferenceImage a = RenderReference(scene, coarse), b = RenderReference(scene, fine);
-  const std::vector<uint8_t> pa = ReferenceRgba8(a, Encoding8::kLinear), pb = ReferenceRgba8(b, Encoding8::kLinear);
+  const std::vector<uint8_t> pa = ReferenceRgba8(a, Encoding8::kLinear),
+                             pb = ReferenceRgba8(b, Encoding8::kLinear);
   const double psnr = Psnr(pa, pb);
   size_t moved = 0, covered = 0;
   for (size_t i = 0; i < a.uv.size(); ++i) {
@@ -169,8 +189,9 @@ TEST_CASE("reference converges: halving the march step changes bench-wall by lit
     ++covered;
     moved += a.object[i] != b.object[i] || glm::length(a.uv[i] - b.uv[i]) * 1024.0f > 1.0f;
   }
-  INFO("PSNR " << psnr << " dB; " << moved << " of " << covered << " pixels' uv moved by more than a texel");
-  CHECK(psnr > 45.0);
+  INFO("PSNR " << psnr << " dB; " << moved << " of " << covered
+               << " pixels' uv moved by more than a texel");
+  CHECK(psnr > 50.0);
   CHECK(moved * 200 < covered);  // under 0.5%
 }
 
@@ -180,8 +201,9 @@ TEST_CASE("reference refuses shapes it cannot displace exactly, naming the objec
     Scene scene = MakeBuiltinScene(name);
     ReferenceSettings settings;
     settings.width = 16, settings.height = 16;
-    CHECK_THROWS_WITH(RenderReference(scene, settings),
-                      Contains("object '" + std::string(name) + "'") && Contains("neither a planar patch"));
+    CHECK_THROWS_WITH(
+        RenderReference(scene, settings),
+        Contains("object '" + std::string(name) + "'") && Contains("neither a planar patch"));
   }
   Scene scene = MakeBuiltinScene("quad");
   scene.objects.front().material.height.reset();
