@@ -62,7 +62,10 @@ class Grid {
         cols_(std::min(columns, cells)),
         rows_((cells + cols_ - 1) / cols_),
         image_(OIIO::ImageSpec(w_ * cols_, h_ * rows_, 4, OIIO::TypeDesc::UINT8)),
-        have_font_(std::filesystem::exists(kFont)) {}
+        have_font_(std::filesystem::exists(kFont)) {
+    const float black[] = {0.0f, 0.0f, 0.0f, 1.0f};  // cells left over in the last row: opaque black
+    OIIO::ImageBufAlgo::fill(image_, black);
+  }
 
   void Put(int index, const std::vector<uint8_t>& pixels, const std::string& label) {
     const int x0 = (index % cols_) * w_, y0 = (index / cols_) * h_;
