@@ -211,8 +211,8 @@ class Tracer {
     } else {
       throw std::invalid_argument(
           what + ": mesh '" + object.mesh->name +
-          "' is neither a planar patch covering its uv rectangle nor a UV sphere; the "
-          "reference supports those two (not cube, torus, mirrored-quad or loaded meshes)");
+          "' is neither a planar patch covering its uv rectangle nor a UV sphere, the two shapes "
+          "the reference displaces (cube, torus and mirrored-quad are neither)");
     }
     t.height = std::make_shared<HeightField>(*object.material.height,
                                              object.material.params.height_convention);

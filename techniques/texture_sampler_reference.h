@@ -1,6 +1,6 @@
 // Scalar reference texture sampler: OpenGL 4.5 core semantics (section 8.14), written for clarity,
 // not speed, in double precision. The SIMD sampler (techniques/texture_sampler-inl.h) is tested
-// against it; nothing renders through it.
+// against it; the exact reference (reference/) shades with its level-0 bilinear fetch.
 //
 // Conventions (OpenGL's): texel (i, j) of a level of size w x h has its centre at
 // ((i + 0.5) / w, (j + 0.5) / h); row j = 0 is v near 0. The wrap mode of the texture is applied to
