@@ -43,6 +43,17 @@ std::map<std::string, CsvRow> ParseQualityCsv(const std::string& text) {
   return rows;
 }
 
+// A scene file with one shape and small procedural maps (no second of texture generation per run).
+std::string SmallScene(const std::string& dir, const std::string& shape) {
+  const std::string path = dir + "/" + shape + ".json";
+  std::ofstream(path) << R"({"camera": {"eye": [0, 0.5, 3], "target": [0, 0, 0]},
+    "objects": [{"shape": ")"
+                      << shape
+                      << R"(", "material": {"albedo": {"procedural": "cobblestone", "size": 64},
+                                         "height": {"procedural": "cobblestone", "size": 64}}}]})";
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("compare --reference measures techniques against the reference", "[cli][reference]") {
@@ -78,33 +89,11 @@ TEST_CASE("compare --reference measures techniques against the reference", "[cli
   CHECK(json.at("techniques")[3].at("technique") == "displacement");
   CHECK(json.at("techniques")[3].at("psnr_db").get<double>() ==
         Approx(rows.at("displacement").psnr).margin(1e-3));
-
-  // Without --techniques, every technique of `knurl list`.
-  const KnurlRun all =
-      RunKnurl("compare --reference --scene bench-wall --width 32 --height 18 --samples 1 -o " +
-               dir + "/all.png --csv");
-  INFO(all.err);
-  REQUIRE(all.exit_code == 0);
-  for (const char* name : {"texture,", "normal,", "bump,", "parallax,", "parallax-limited,",
-                           "steep,", "relief,", "pom,", "displacement,"}) {
-    CHECK(all.out.find(std::string("\n") + name) != std::string::npos);
-  }
 }
 
-TEST_CASE("reference writes its image and AOVs, and refuses what it cannot trace",
-          "[cli][reference]") {
+TEST_CASE("reference writes its image and its uv AOV", "[cli][reference]") {
   const std::string dir = CleanDir("reference-cli");
-  // Small procedural maps: no second of texture generation per run.
-  const auto scene = [&](const std::string& shape) {
-    const std::string path = dir + "/" + shape + ".json";
-    std::ofstream(path)
-        << R"({"camera": {"eye": [0, 0.5, 3], "target": [0, 0, 0]}, "technique": "displacement",
-      "objects": [{"shape": ")"
-        << shape << R"(", "material": {"albedo": {"procedural": "cobblestone", "size": 64},
-                                           "height": {"procedural": "cobblestone", "size": 64}}}]})";
-    return path;
-  };
-  const std::string sphere = scene("sphere"), torus = scene("torus");
+  const std::string sphere = SmallScene(dir, "sphere");
   for (const char* aov : {"color", "uv"}) {
     const KnurlRun r =
         RunKnurl("reference --scene " + sphere + " --width 48 --height 32 --samples 2 --aov " +
@@ -113,6 +102,11 @@ TEST_CASE("reference writes its image and AOVs, and refuses what it cannot trace
     CHECK(r.exit_code == 0);
     CHECK(std::filesystem::exists(dir + "/" + aov + ".png"));
   }
+}
+
+TEST_CASE("reference input it cannot trace is one error line", "[cli][reference]") {
+  const std::string dir = CleanDir("reference-cli-errors");
+  const std::string sphere = SmallScene(dir, "sphere"), torus = SmallScene(dir, "torus");
   // One error line naming what is wrong, and no image.
   const std::pair<std::string, std::string> bad[] = {
       {"reference --scene " + torus, "object 'objects[0]'"},
@@ -126,6 +120,19 @@ TEST_CASE("reference writes its image and AOVs, and refuses what it cannot trace
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK(r.err.find(message) != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir + "/bad.png"));
+  }
+}
+
+TEST_CASE("compare --reference renders every technique of knurl list by default",
+          "[cli][reference]") {
+  const std::string dir = CleanDir("compare-reference-all");
+  const KnurlRun r = RunKnurl("compare --reference --scene " + SmallScene(dir, "quad") +
+                              " --width 32 --height 18 --samples 1 --csv -o " + dir + "/all.png");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  for (const char* name : {"texture,", "normal,", "bump,", "parallax,", "parallax-limited,",
+                           "steep,", "relief,", "pom,", "displacement,"}) {
+    CHECK(r.out.find(std::string("\n") + name) != std::string::npos);
   }
 }
 
