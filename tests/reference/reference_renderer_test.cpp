@@ -172,27 +172,30 @@ TEST_CASE("on a flat height field the reference equals the rasterized render", "
   CHECK(worst_uv < 1e-5f);  // 1% of a texel
 }
 
-TEST_CASE("reference converges: halving the march step changes bench-wall by little",
+TEST_CASE("reference converges: halving the march step changes the bench scenes by little",
           "[reference]") {
-  Scene scene = MakeBuiltinScene("bench-wall");
-  ReferenceSettings coarse;
-  coarse.width = 192, coarse.height = 108, coarse.samples = 1;
-  ReferenceSettings fine = coarse;
-  fine.step_texels = coarse.step_texels / 2;  // twice the steps
-  const ReferenceImage a = RenderReference(scene, coarse), b = RenderReference(scene, fine);
-  const std::vector<uint8_t> pa = ReferenceRgba8(a, Encoding8::kLinear),
-                             pb = ReferenceRgba8(b, Encoding8::kLinear);
-  const double psnr = Psnr(pa, pb);
-  size_t moved = 0, covered = 0;
-  for (size_t i = 0; i < a.uv.size(); ++i) {
-    if (a.object[i] < 0 && b.object[i] < 0) continue;
-    ++covered;
-    moved += a.object[i] != b.object[i] || glm::length(a.uv[i] - b.uv[i]) * 1024.0f > 1.0f;
+  for (const char* name : {"bench-wall", "bench-sphere"}) {  // one texture set: generated once
+    INFO(name);
+    Scene scene = MakeBuiltinScene(name);
+    ReferenceSettings coarse;
+    coarse.width = 192, coarse.height = 108, coarse.samples = 1;
+    ReferenceSettings fine = coarse;
+    fine.step_texels = coarse.step_texels / 2;  // twice the steps
+    const ReferenceImage a = RenderReference(scene, coarse), b = RenderReference(scene, fine);
+    const std::vector<uint8_t> pa = ReferenceRgba8(a, Encoding8::kLinear),
+                               pb = ReferenceRgba8(b, Encoding8::kLinear);
+    const double psnr = Psnr(pa, pb);
+    size_t moved = 0, covered = 0;
+    for (size_t i = 0; i < a.uv.size(); ++i) {
+      if (a.object[i] < 0 && b.object[i] < 0) continue;
+      ++covered;
+      moved += a.object[i] != b.object[i] || glm::length(a.uv[i] - b.uv[i]) * 1024.0f > 1.0f;
+    }
+    INFO("PSNR " << psnr << " dB; " << moved << " of " << covered
+                 << " pixels' uv moved by more than a texel");
+    CHECK(psnr > 50.0);
+    CHECK(moved * 200 < covered);  // under 0.5%
   }
-  INFO("PSNR " << psnr << " dB; " << moved << " of " << covered
-               << " pixels' uv moved by more than a texel");
-  CHECK(psnr > 50.0);
-  CHECK(moved * 200 < covered);  // under 0.5%
 }
 
 TEST_CASE("reference refuses shapes it cannot displace exactly, naming the object", "[reference]") {
