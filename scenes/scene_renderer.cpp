@@ -3,8 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include "rasterizer/depth_only.h"
 #include "rasterizer/resolve.h"
 #include "scenes/scene_camera.h"
