@@ -112,6 +112,10 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
   c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));
   c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(CLI::Range(-1.0f, 1.0f));
+  c.add_option("--displacement-bias", o.displacement_bias,
+               "displacement (and reference): offset of height 0 along the normal, world units; 0 rises above "
+               "the polygon, -scale sinks below it as the per-pixel searches assume")
+      ->check(CLI::Range(-1.0f, 1.0f));
   c.add_option("--min-layers", o.min_layers, "search layers head-on")->check(CLI::Range(1, 512));
   c.add_option("--max-layers", o.max_layers, "search layers at grazing angles")->check(CLI::Range(1, 512));
   c.add_option("--refine-steps", o.refine_steps, "relief binary refinement steps")->check(CLI::Range(0, 32));
@@ -119,9 +123,10 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
   c.add_flag("--depth-out", o.depth_out, "relief/pom/steep write the depth of the found intersection");
-  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
-  c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution")->check(CLI::Range(64, 8192))->capture_default_str();
-  c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
+  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off (default: the scene's, off for built-ins)")
+      ->check(CLI::IsMember({"on", "off"}));
+  c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution (default 1024)")->check(CLI::Range(64, 8192));
+  c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps; default 1)")->check(CLI::Range(0, 4));
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
       ->check(CLI::Range(0.25f, 64.0f));
 }
@@ -196,6 +201,7 @@ Scene BuildScene(const SceneOptions& o) {
     if (o.height_scale) p.height_scale = object.displacement.scale = *o.height_scale;
     if (o.height_bias) p.height_bias = *o.height_bias;
     else if (o.height_scale) p.height_bias = -0.5f * *o.height_scale;
+    if (o.displacement_bias) object.displacement.bias = *o.displacement_bias;
     if (o.min_layers) p.min_layers = *o.min_layers;
     if (o.max_layers) p.max_layers = *o.max_layers;
     if (p.min_layers > p.max_layers) {
@@ -228,9 +234,9 @@ RenderSettings ChosenSettings(const SceneOptions& o, const Scene& scene) {
   settings.technique = ChosenTechnique(o, scene);
   settings.output = ChosenOutput(o);
   settings.dice_rate = o.dice_rate;
-  settings.shadows = o.shadows == "on";
-  settings.shadow_map_size = o.shadow_map_size;
-  settings.shadow_filter = o.shadow_filter;
+  settings.shadows = o.shadows ? *o.shadows == "on" : scene.shadows.enabled;
+  settings.shadow_map_size = o.shadow_map_size.value_or(scene.shadows.map_size);
+  settings.shadow_filter = o.shadow_filter.value_or(scene.shadows.filter);
   return settings;
 }
 
