@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "app/cli_parse.h"
@@ -59,7 +60,8 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
   c.add_flag("--depth-out", o.depth_out, "relief/pom/steep write the depth of the found intersection");
-  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+  c.add_option("--shadows", o.shadows, "shadow map from the light: on|off (default: the scene's, off for most)")
+      ->check(CLI::IsMember({"on", "off"}));
   c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution")->check(CLI::Range(64, 8192))->capture_default_str();
   c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
@@ -104,13 +106,21 @@ Scene BuildScene(const SceneOptions& o) {
       scene.objects.push_back(std::move(object));
     }
   }
-  const int keep_normal_channels = o.normal_format && *o.normal_format == "rg" ? 2 : 4;
+  const bool two_channel_normals =
+      o.normal_format && PickByName<bool>("--normal-format", *o.normal_format, {{"rgb", false}, {"rg", true}});
+  // Two-channel maps keep only R and G in memory (2 bytes per texel); shared maps convert once.
+  std::map<const Texture*, std::shared_ptr<const Texture>> two_channel_copies;
+  const auto two_channel_copy = [&](const std::shared_ptr<const Texture>& normal) {
+    if (!normal || normal->format == TexelFormat::kRg8) return normal;
+    auto& copy = two_channel_copies[normal.get()];
+    if (!copy) copy = std::make_shared<Texture>(ToRg8(*normal));
+    return copy;
+  };
   for (SceneObject& object : scene.objects) {
     Material& m = object.material;
     if (o.albedo) m.albedo = std::make_shared<Texture>(LoadTexture(*o.albedo, ColorSpace::kSrgb, WrapMode::kRepeat));
     if (o.normal_map) {
-      m.normal = std::make_shared<Texture>(
-          LoadTexture(*o.normal_map, ColorSpace::kLinear, WrapMode::kRepeat, keep_normal_channels));
+      m.normal = std::make_shared<Texture>(LoadTexture(*o.normal_map, ColorSpace::kLinear, WrapMode::kRepeat));
     }
     if (o.height_map) {
       m.height = std::make_shared<Texture>(LoadTexture(*o.height_map, ColorSpace::kLinear, WrapMode::kRepeat, 1));
@@ -127,9 +137,8 @@ Scene BuildScene(const SceneOptions& o) {
                                                    {{"tangent-per-vertex", LightingSpace::kTangentPerVertex},
                                                     {"world-per-pixel", LightingSpace::kWorldPerPixel}});
     }
-    if (o.normal_format) {
-      p.normal_two_channel = PickByName<bool>("--normal-format", *o.normal_format, {{"rgb", false}, {"rg", true}});
-    }
+    if (o.normal_format) p.normal_two_channel = two_channel_normals;
+    if (p.normal_two_channel) m.normal = two_channel_copy(m.normal);
     p.normal_green_down = p.normal_green_down || o.normal_green_down;
     if (o.height_convention) {
       p.height_convention = PickByName<HeightConvention>(
@@ -170,7 +179,7 @@ RenderSettings ChosenSettings(const SceneOptions& o, const Scene& scene) {
   settings.technique = ChosenTechnique(o, scene);
   settings.output = ChosenOutput(o);
   settings.dice_rate = o.dice_rate;
-  settings.shadows = o.shadows == "on";
+  settings.shadows = o.shadows ? *o.shadows == "on" : scene.shadows;
   settings.shadow_map_size = o.shadow_map_size;
   settings.shadow_filter = o.shadow_filter;
   return settings;

@@ -29,7 +29,7 @@ struct SceneOptions {
   std::optional<int> min_layers, max_layers, refine_steps;
   bool discard_outside_uv = false;
   bool depth_out = false;
-  std::string shadows = "off";
+  std::optional<std::string> shadows;  // on|off; unset: the scene's
   int shadow_map_size = 1024;
   int shadow_filter = 1;
 };

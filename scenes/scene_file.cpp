@@ -344,7 +344,7 @@ std::shared_ptr<const Texture> ReadProceduralMap(const Node& node, Context& cont
 }
 
 std::shared_ptr<const Texture> ReadMap(const Node& node, Context& context, MapKind kind,
-                                       float height_scale, bool two_channel_normals) {
+                                       float height_scale) {
   if (node.json().is_object()) return ReadProceduralMap(node, context, kind, height_scale);
   if (!node.json().is_string())
     node.Expected("an image file path or {\"procedural\": \"brick\"|\"cobblestone\"}");
@@ -354,8 +354,7 @@ std::shared_ptr<const Texture> ReadMap(const Node& node, Context& context, MapKi
       case MapKind::kAlbedo:
         return std::make_shared<Texture>(LoadTexture(path, ColorSpace::kSrgb, WrapMode::kRepeat));
       case MapKind::kNormal:
-        return std::make_shared<Texture>(
-            LoadTexture(path, ColorSpace::kLinear, WrapMode::kRepeat, two_channel_normals ? 2 : 4));
+        return std::make_shared<Texture>(LoadTexture(path, ColorSpace::kLinear, WrapMode::kRepeat));
       case MapKind::kHeight:
         break;
     }
@@ -415,10 +414,12 @@ Material ReadMaterial(const Node& node, Context& context) {
   // Maps last: procedural normal maps are baked for the height scale read above.
   const auto map = [&](const char* key, MapKind kind) {
     const auto n = node.Find(key);
-    return n ? ReadMap(*n, context, kind, p.height_scale, p.normal_two_channel) : nullptr;
+    return n ? ReadMap(*n, context, kind, p.height_scale) : nullptr;
   };
   m.albedo = map("albedo", MapKind::kAlbedo);
   m.normal = map("normal", MapKind::kNormal);
+  // "normal_format": "rg" keeps only R and G in memory (2 bytes per texel), image or procedural.
+  if (p.normal_two_channel && m.normal) m.normal = std::make_shared<Texture>(ToRg8(*m.normal));
   m.height = map("height", MapKind::kHeight);
   return m;
 }

@@ -66,7 +66,18 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
       draw->params.cube_centre = glm::vec3(object.model[3]);
     }
     draw->params.albedo = object.material.albedo ? Packed(object.material.albedo, PackedTexture::Layout::kRgba8) : white_;
-    draw->params.normal = object.material.normal ? Packed(object.material.normal, PackedTexture::Layout::kRgba8) : flat_normal_;
+    const bool two_channel = draw->params.normal_two_channel ||
+                             (object.material.normal && object.material.normal->format == TexelFormat::kRg8);
+    if (two_channel && draw->params.normal_space != NormalSpace::kTangent) {
+      throw std::invalid_argument("object '" + object.name +
+                                  "': normal format rg needs a tangent-space normal map (object- and world-space "
+                                  "normals may have z < 0, which two channels cannot rebuild)");
+    }
+    draw->params.normal_two_channel = two_channel;
+    draw->params.normal = object.material.normal
+                              ? Packed(object.material.normal,
+                                       two_channel ? PackedTexture::Layout::kRg8 : PackedTexture::Layout::kRgba8)
+                              : flat_normal_;
     draw->params.height = object.material.height
                               ? Packed(object.material.height, PackedTexture::Layout::kHeightFootprint)
                               : white_;

@@ -69,6 +69,9 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
       view_projection_(view_projection),
       viewport_(viewport_width, viewport_height) {
   if (height.levels.empty()) throw std::invalid_argument("displacement: the height map has no levels");
+  if (height.format != TexelFormat::kRgba8) {
+    throw std::invalid_argument("displacement: height map '" + height.name + "' is two-channel, needs R of RGBA8");
+  }
   if (settings.uniform_level < 1 || settings.uniform_level > 64 || settings.max_level < 1 || settings.max_level > 64) {
     throw std::invalid_argument("displacement: tessellation levels must be in 1..64");
   }

@@ -135,8 +135,9 @@ struct SurfaceFunctor {
       n.tangent = ToTangent(frame, n.world);
       return n;
     }
-    const Rgba texel = SampleTrilinear(p.normal, u, v, LodOf(p.normal, uv));
-    const Vec3 decoded = DecodeNormal(p, texel);
+    const VF lod = LodOf(p.normal, uv);
+    const Vec3 decoded = p.normal.format == TexelFormat::kRg8 ? DecodeNormalRg(p, SampleRgTrilinear(p.normal, u, v, lod))
+                                                                : DecodeNormal(p, SampleTrilinear(p.normal, u, v, lod));
     if (p.normal_space == NormalSpace::kTangent) {
       n.tangent = decoded;
       n.world = FromTangent(frame, decoded);

@@ -43,14 +43,14 @@ struct Lighting {
 
 struct SurfaceParams {
   TextureView albedo;
-  TextureView normal;          // tangent-, object- or world-space normal map
+  TextureView normal;          // tangent-, object- or world-space normal map; RG8: two-channel tangent space
   TextureView height;          // kHeightFootprint layout
   glm::vec3 eye{0.0f};         // world-space camera position
   Lighting light;
   NormalSpace normal_space = NormalSpace::kTangent;
   LightingSpace lighting_space = LightingSpace::kWorldPerPixel;  // per vertex needs the 18-float layout
   bool normal_green_down = false;  // DirectX-style map: flip the green channel
-  bool normal_two_channel = false; // RG only: z = sqrt(1 - x^2 - y^2)
+  bool normal_two_channel = false; // the map is packed as RG8 and z = sqrt(1 - x^2 - y^2) rebuilt (tangent space only)
   glm::mat3 object_to_world{1.0f}; // for object-space normal maps (rotation * uniform scale)
   // World-space normals by direction (kWorld): looked up with P - cube_centre, the direction from
   // the object's origin; nullptr: kWorld reads `normal` by uv.

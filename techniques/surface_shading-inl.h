@@ -79,15 +79,25 @@ HWY_INLINE Vec3 FromTangent(const TangentFrame& f, const Vec3& v) {
 }
 
 // Normal-map texel (in [0,1]) to a unit vector: n = normalize(c * 2 - 1), honouring the green
-// convention and two-channel maps (z rebuilt from x and y, never NaN).
+// convention.
 HWY_INLINE Vec3 DecodeNormal(const SurfaceParams& p, const Rgba& c) {
   const DF df;
   const VF two = hn::Set(df, 2.0f), one = hn::Set(df, 1.0f);
   Vec3 n{hn::MulSub(c.r, two, one), hn::MulSub(c.g, two, one), hn::MulSub(c.b, two, one)};
   if (p.normal_green_down) n.y = hn::Neg(n.y);
-  if (p.normal_two_channel) {
-    n.z = hn::Sqrt(hn::Max(hn::Zero(df), hn::NegMulAdd(n.x, n.x, hn::NegMulAdd(n.y, n.y, one))));
-  }
+  return Normalize(n);
+}
+
+// A two-channel tangent-space normal (BC5 style): x, y = c * 2 - 1 and z = sqrt(max(0, 1 - x^2 -
+// y^2)), valid because a tangent-space normal never points below the surface. Texels off the unit
+// disc (x^2 + y^2 > 1, e.g. R = G = 255) get z = 0 and are normalised onto the disc's rim: never
+// NaN, never below the surface.
+HWY_INLINE Vec3 DecodeNormalRg(const SurfaceParams& p, const Rg& c) {
+  const DF df;
+  const VF two = hn::Set(df, 2.0f), one = hn::Set(df, 1.0f);
+  Vec3 n{hn::MulSub(c.r, two, one), hn::MulSub(c.g, two, one), hn::Zero(df)};
+  if (p.normal_green_down) n.y = hn::Neg(n.y);
+  n.z = hn::Sqrt(hn::Max(hn::Zero(df), hn::NegMulAdd(n.x, n.x, hn::NegMulAdd(n.y, n.y, one))));
   return Normalize(n);
 }
 

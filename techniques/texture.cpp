@@ -76,4 +76,34 @@ Texture MakeMipmappedTexture(TextureLevel level0, int channels, ColorSpace color
   return texture;
 }
 
+size_t Texture::TexelBytes() const {
+  size_t bytes = 0;
+  for (const TextureLevel& level : levels) {
+    bytes += level.texels.capacity() * sizeof(uint32_t) + level.rg.capacity() * sizeof(uint16_t);
+  }
+  return bytes;
+}
+
+Texture ToRg8(const Texture& rgba) {
+  if (rgba.format != TexelFormat::kRgba8) {
+    throw std::invalid_argument("texture '" + rgba.name + "': already two-channel");
+  }
+  if (rgba.color_space != ColorSpace::kLinear) {
+    throw std::invalid_argument("texture '" + rgba.name + "': a two-channel normal map must be linear, not sRGB");
+  }
+  Texture rg;
+  rg.name = rgba.name;
+  rg.channels = std::min(rgba.channels, 2);
+  rg.format = TexelFormat::kRg8;
+  rg.color_space = rgba.color_space;
+  rg.wrap = rgba.wrap;
+  for (const TextureLevel& level : rgba.levels) {
+    TextureLevel out{level.width, level.height, {}};
+    out.rg.reserve(level.texels.size());  // exactly width * height: the memory test measures capacity
+    for (const uint32_t texel : level.texels) out.rg.push_back(static_cast<uint16_t>(texel & 0xFFFFu));
+    rg.levels.push_back(std::move(out));
+  }
+  return rg;
+}
+
 }  // namespace knurl

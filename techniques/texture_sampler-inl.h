@@ -1,6 +1,7 @@
 // SIMD texture sampling for fragment functors: per-lane LOD from quad derivatives, bilinear and
 // trilinear filtering of RGBA8 mip chains with repeat / clamp / mirror wrap, and a one-gather
-// bilinear height fetch from the packed 2x2-footprint layout (texture_view.h). Matches the scalar
+// bilinear height fetch from the packed 2x2-footprint layout and two-channel sampling of the RG8
+// layout (texture_view.h). Matches the scalar
 // reference in texture_sampler_reference.h (tests compare them). Inactive lanes are sampled too
 // (their coordinates are sanitised, never used to index out of bounds).
 #if defined(KNURL_TECHNIQUES_TEXTURE_SAMPLER_INL_H_) == defined(HWY_TARGET_TOGGLE)
@@ -192,6 +193,58 @@ HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
 
 HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
   return Lerp(SampleHeightBilinear(t, m.level0, u, v), SampleHeightBilinear(t, m.level1, u, v), m.blend);
+}
+
+// Two channels of an RG8 texture (the normal map of --normal-format rg), in [0, 1].
+struct Rg {
+  VF r, g;
+};
+
+// RG8 texels at `index` in the low 16 bits of each lane, the texel at index + 1 in the high 16:
+// Highway gathers 32-bit lanes only, so a gather at byte offset 2 index reads two neighbours (the
+// buffer is padded, the last texel's neighbour is a spare one). Offsets are from the 4-byte-aligned
+// start of the buffer, so no misaligned pointer is formed.
+HWY_INLINE VU GatherRgPair(const TextureView& t, VI index) {
+  return hn::GatherOffset(DU(), reinterpret_cast<const uint32_t*>(t.rg8), hn::ShiftLeft<1>(index));
+}
+
+HWY_INLINE Rg UnpackRg(VU texel) {
+  const DF df;
+  const DI di;
+  const DU du;
+  const VU byte = hn::Set(du, 0xFFu);
+  const VF inv = hn::Set(df, 1.0f / 255.0f);
+  return {hn::Mul(hn::ConvertTo(df, hn::BitCast(di, hn::And(texel, byte))), inv),
+          hn::Mul(hn::ConvertTo(df, hn::BitCast(di, hn::And(hn::ShiftRight<8>(texel), byte))), inv)};
+}
+
+HWY_INLINE Rg LerpRg(const Rg& a, const Rg& b, VF t) { return {Lerp(a.r, b.r, t), Lerp(a.g, b.g, t)}; }
+
+// Bilinear R and G on per-lane `level`: two gathers fetch both rows' pairs where the +x texel
+// follows the footprint's own in memory (everywhere but the wrapped last column); only when some
+// lane wraps are the +x texels gathered on their own.
+HWY_INLINE Rg SampleRgBilinear(const TextureView& t, VI level, VF u, VF v) {
+  const DI di;
+  const DU du;
+  const BilinearFootprint f = Footprint(t, level, u, v, true);
+  const VU top = GatherRgPair(t, f.i00);
+  const VU bottom = GatherRgPair(t, f.i01);
+  VU top_right = hn::ShiftRight<16>(top);
+  VU bottom_right = hn::ShiftRight<16>(bottom);
+  const auto adjacent = hn::Eq(f.i10, hn::Add(f.i00, hn::Set(di, 1)));  // then i11 = i01 + 1 too
+  if (!hn::AllTrue(di, adjacent)) {
+    const auto keep = hn::RebindMask(du, adjacent);
+    top_right = hn::IfThenElse(keep, top_right, GatherRgPair(t, f.i10));
+    bottom_right = hn::IfThenElse(keep, bottom_right, GatherRgPair(t, f.i11));
+  }
+  const Rg upper = LerpRg(UnpackRg(top), UnpackRg(top_right), f.fx);
+  const Rg lower = LerpRg(UnpackRg(bottom), UnpackRg(bottom_right), f.fx);
+  return LerpRg(upper, lower, f.fy);
+}
+
+HWY_INLINE Rg SampleRgTrilinear(const TextureView& t, VF u, VF v, VF lod) {
+  const MipPair m = SelectMips(t, lod);
+  return LerpRg(SampleRgBilinear(t, m.level0, u, v), SampleRgBilinear(t, m.level1, u, v), m.blend);
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR

@@ -32,7 +32,7 @@ glm::dvec4 FetchTexelDouble(const Texture& texture, int level, int x, int y) {
   const TextureLevel& l = LevelOf(texture, level);
   const int wx = WrapTexelIndex(x, l.width, texture.wrap);
   const int wy = WrapTexelIndex(y, l.height, texture.wrap);
-  const uint32_t texel = l.texels[static_cast<size_t>(wy) * l.width + wx];
+  const uint32_t texel = l.Rgba(static_cast<size_t>(wy) * l.width + wx);
   glm::dvec4 value;
   for (int c = 0; c < 4; ++c) value[c] = ((texel >> (8 * c)) & 0xFFu) / 255.0;
   if (texture.color_space == ColorSpace::kSrgb) {

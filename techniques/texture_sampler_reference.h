@@ -10,7 +10,8 @@
 //                              mirror(a) = a >= 0 ? a : -(1 + a).
 // Values are bytes / 255. For ColorSpace::kSrgb, R, G and B of every texel are decoded to linear
 // before any filtering (EXT_texture_sRGB: c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4);
-// alpha is always linear. Unused channels read as stored (0, alpha 1).
+// alpha is always linear. Unused channels read as stored (0, alpha 1); an RG8 texture
+// (TexelFormat::kRg8) reads B = 0, A = 1.
 // Filters: MAG_FILTER = LINEAR, MIN_FILTER = LINEAR_MIPMAP_LINEAR, base level 0, max level
 // levels - 1, LOD bias 0; the LOD is not quantised (GPUs round its fraction to a few bits).
 // Preconditions, checked with std::invalid_argument / std::out_of_range naming the texture: it

@@ -1,9 +1,12 @@
 #include "techniques/texture_view.h"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace knurl {
 namespace {
+
+constexpr size_t kSpareTexels = 16;
 
 int WrapIndex(int i, int size, WrapMode wrap) {
   switch (wrap) {
@@ -25,12 +28,19 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
     throw std::invalid_argument("texture '" + texture.name + "': no mip levels or too many");
   }
   size_t total = 0;
-  for (const TextureLevel& level : texture.levels) total += level.texels.size();
-  // 16 spare texels: a gather never reads past the end even for a garbage lane index.
-  storage_ = hwy::AllocateAligned<uint32_t>(total + 16);
+  for (const TextureLevel& level : texture.levels) total += static_cast<size_t>(level.width) * level.height;
+  // 16 spare texels: a gather never reads past the end even for a garbage lane index (RG8 gathers
+  // read 4 bytes at a texel's 2, so the last texel needs 2 bytes after it too).
+  const size_t bytes_per_texel = layout == Layout::kRg8 ? 2 : 4;
+  const size_t words = ((total + kSpareTexels) * bytes_per_texel + sizeof(uint32_t) - 1) / sizeof(uint32_t);
+  allocated_bytes_ = words * sizeof(uint32_t);
+  storage_ = hwy::AllocateAligned<uint32_t>(words);
+  std::memset(storage_.get(), 0, allocated_bytes_);
+  uint8_t* const bytes = reinterpret_cast<uint8_t*>(storage_.get());
   view_.level_count = static_cast<int>(texture.levels.size());
   view_.color_space = texture.color_space;
   view_.wrap = texture.wrap;
+  view_.format = layout == Layout::kRg8 ? TexelFormat::kRg8 : TexelFormat::kRgba8;
   size_t offset = 0;
   for (int k = 0; k < view_.level_count; ++k) {
     const TextureLevel& level = texture.levels[k];
@@ -42,19 +52,29 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
     uint32_t* dst = storage_.get() + offset;
     for (int y = 0; y < level.height; ++y) {
       for (int x = 0; x < level.width; ++x) {
-        if (layout == Layout::kRgba8) {
-          dst[y * level.width + x] = level.texels[y * level.width + x];
-          continue;
+        const size_t i = static_cast<size_t>(y) * level.width + x;
+        switch (layout) {
+          case Layout::kRgba8:
+            dst[i] = level.Rgba(i);
+            break;
+          case Layout::kRg8: {
+            const uint32_t texel = level.Rgba(i);
+            bytes[2 * (offset + i)] = static_cast<uint8_t>(texel & 0xFFu);
+            bytes[2 * (offset + i) + 1] = static_cast<uint8_t>((texel >> 8) & 0xFFu);
+            break;
+          }
+          case Layout::kHeightFootprint: {
+            const int x1 = WrapIndex(x + 1, level.width, texture.wrap);
+            const int y1 = WrapIndex(y + 1, level.height, texture.wrap);
+            auto r = [&](int tx, int ty) { return level.Rgba(static_cast<size_t>(ty) * level.width + tx) & 0xFFu; };
+            dst[i] = PackRgba8(r(x, y), r(x1, y), r(x, y1), r(x1, y1));
+            break;
+          }
         }
-        const int x1 = WrapIndex(x + 1, level.width, texture.wrap);
-        const int y1 = WrapIndex(y + 1, level.height, texture.wrap);
-        auto r = [&](int tx, int ty) { return level.texels[ty * level.width + tx] & 0xFFu; };
-        dst[y * level.width + x] = PackRgba8(r(x, y), r(x1, y), r(x, y1), r(x1, y1));
       }
     }
-    offset += level.texels.size();
+    offset += static_cast<size_t>(level.width) * level.height;
   }
-  for (int i = 0; i < 16; ++i) storage_[total + i] = 0;
   for (int k = view_.level_count; k < kMaxMipLevels; ++k) {
     view_.level_offset[k] = view_.level_offset[view_.level_count - 1];
     view_.level_width[k] = view_.level_width[view_.level_count - 1];
@@ -62,7 +82,11 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
     view_.level_widthf[k] = view_.level_widthf[view_.level_count - 1];
     view_.level_heightf[k] = view_.level_heightf[view_.level_count - 1];
   }
-  view_.texels = storage_.get();
+  if (layout == Layout::kRg8) {
+    view_.rg8 = bytes;
+  } else {
+    view_.texels = storage_.get();
+  }
 }
 
 }  // namespace knurl

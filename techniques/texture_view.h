@@ -1,6 +1,7 @@
 // TextureView: a Texture's whole mip chain in one vector-aligned buffer with per-level tables, the
 // layout the SIMD samplers gather from (a lane's level is just another index). Built once per
-// texture and kept beside it; also builds the packed 2x2-footprint form of a height field.
+// texture and kept beside it; also builds the packed 2x2-footprint form of a height field and the
+// two-byte RG8 form of a two-channel normal map.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +15,10 @@ namespace knurl {
 constexpr int kMaxMipLevels = 16;  // 32768^2 at most; knurl refuses textures above 16384
 
 struct TextureView {
-  const uint32_t* texels = nullptr;  // all levels, level k at texels + level_offset[k]
+  const uint32_t* texels = nullptr;  // kRgba8 / kHeightFootprint: all levels, level k at texels + level_offset[k]
+  // kRg8: texel i (level offsets included) is bytes 2i (R) and 2i + 1 (G); `texels` is null.
+  const uint8_t* rg8 = nullptr;
+  TexelFormat format = TexelFormat::kRgba8;
   int level_count = 0;
   ColorSpace color_space = ColorSpace::kLinear;
   WrapMode wrap = WrapMode::kRepeat;
@@ -31,15 +35,19 @@ class PackedTexture {
   enum class Layout {
     kRgba8,            // the texels as they are
     kHeightFootprint,  // byte j of texel (x, y) = R of (x, y), (x+1, y), (x, y+1), (x+1, y+1)
+    kRg8,              // R and G only, 2 bytes per texel (B and A of an RGBA8 texture are dropped)
   };
   PackedTexture() = default;
   PackedTexture(const Texture& texture, Layout layout);
   const TextureView& View() const { return view_; }
   bool Empty() const { return view_.level_count == 0; }
+  // The size of the buffer the view points into: texels of every level plus the gather padding.
+  size_t AllocatedBytes() const { return allocated_bytes_; }
 
  private:
   hwy::AlignedFreeUniquePtr<uint32_t[]> storage_;
   TextureView view_;
+  size_t allocated_bytes_ = 0;
 };
 
 }  // namespace knurl

@@ -131,6 +131,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
   CHECK(p.normal_space == NormalSpace::kObject);
   CHECK(p.normal_green_down);
   CHECK(p.normal_two_channel);
+  CHECK(ball.material.normal->format == TexelFormat::kRg8);  // only R and G kept in memory
   CHECK(p.height_convention == HeightConvention::kDepth);
   CHECK(p.height_scale == 0.05f);
   CHECK(p.height_bias == -0.01f);
