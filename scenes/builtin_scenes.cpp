@@ -29,6 +29,7 @@ constexpr std::array kScenes = {
     BuiltinSceneInfo{"world-normal-sphere", "a brick sphere shaded from a world-space cube normal map"},
     BuiltinSceneInfo{"stone-sphere", "a cobblestone-covered sphere, displaced (real silhouettes)"},
     BuiltinSceneInfo{"cobblestone-floor", "a cobblestone floor (pom) with a plain box on it"},
+    BuiltinSceneInfo{"landscape", "Musgrave's ridged fractal terrain, displaced at 1 px, low sun, shadows, sky"},
 };
 
 // The bench-spec brick textures and constants (section 5), shared by the brick scenes.
@@ -122,6 +123,53 @@ Scene SingleObject(const char* name, const char* description, Mesh mesh, const C
   object.material = BrickMaterial();
   object.displacement.scale = object.material.params.height_scale;
   s.objects.push_back(std::move(object));
+  return s;
+}
+
+// The lecture's displaced landscape (after Musgrave's fractal terrains): a ridged multifractal height
+// field tiled 2 x 2 on a 32 x 32 plane (wide enough that its sides stay out of view), displaced by
+// up to 1.6 world units at about one pixel per micro-edge, seen from low over the valley floor so
+// the ridges stand against the sky, lit by a low sun with shadow maps. The plane is 256 x 256 cells:
+// a patch edge dices to at most 64 levels, so only cells nearer than about 1.4 units to the eye get
+// micro-edges above 1 px.
+Scene Landscape() {
+  constexpr float kSide = 32.0f;   // world units
+  constexpr float kTiles = 2.0f;   // terrain tiles per side: one tile spans 16 world units
+  constexpr float kRelief = 1.6f;  // world units of white (the highest ridge)
+  constexpr int kCells = 256;
+  constexpr float kUvRelief = kRelief * kTiles / kSide;  // the same relief in UV units
+  // Built once per process: 2048^2 texels of nine octaves take about a second.
+  static const ProceduralMaps maps = FractalTerrainMaps(FractalTerrainParams{}, kUvRelief);
+  Scene s;
+  s.name = "landscape";
+  s.description = "Musgrave's ridged multifractal terrain, displaced";
+  // Over a valley floor (terrain about 0.1 high here), looking across it at the ranges beyond.
+  s.camera.eye = {-1.8f, 0.55f, 10.0f};
+  s.camera.target = {-2.6f, -0.15f, 0.0f};
+  s.camera.fov_y_degrees = 35.0f;
+  s.camera.far_plane = 60.0f;
+  s.light.direction = glm::normalize(glm::vec3(-0.9f, 0.18f, -0.1f));  // from the left, 11 degrees up
+  s.light.color = glm::vec3(1.0f, 0.9f, 0.75f);                          // a low, warm sun
+  s.light.ambient = 0.22f;                                               // sky light in the shadows
+  s.light.specular = 0.04f;                                              // rock and grass are matte
+  s.clear_color = glm::vec4(0.34f, 0.52f, 0.80f, 1.0f);                  // linear sky blue
+  s.technique = Technique::kDisplacement;
+  s.shadows = true;
+  SceneObject terrain;
+  terrain.name = "terrain";
+  terrain.mesh = std::make_shared<Mesh>(MakeQuad(kSide, kTiles, kCells));
+  terrain.model = glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1.0f, 0.0f, 0.0f));  // +z up to +y
+  terrain.material.albedo = maps.albedo;
+  terrain.material.normal = maps.normal;
+  terrain.material.height = maps.height;
+  SurfaceParams& p = terrain.material.params;
+  p.height_scale = kUvRelief;  // for relief, pom and the normal map
+  p.height_bias = -0.5f * p.height_scale;
+  p.min_layers = 16;
+  p.max_layers = 64;
+  terrain.displacement.scale = kRelief;
+  terrain.displacement.dice_rate = 1.0f;
+  s.objects.push_back(std::move(terrain));
   return s;
 }
 
@@ -225,6 +273,7 @@ Scene MakeBuiltinScene(std::string_view name) {
     s.objects.push_back(std::move(box));
     return s;
   }
+  if (name == "landscape") return Landscape();
   throw std::invalid_argument("unknown scene '" + std::string(name) + "' (see `knurl list`)");
 }
 

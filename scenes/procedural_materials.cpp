@@ -1,8 +1,11 @@
 #include "scenes/procedural_materials.h"
 
+#include <cmath>
 #include <utility>
+#include <vector>
 
 #include "scenes/bench_spec.h"
+#include "scenes/fractal_terrain.h"
 #include "scenes/procedural_textures.h"
 
 namespace knurl {
@@ -45,6 +48,19 @@ ProceduralMaps BrickMaps(int size, uint32_t seed, float height_scale) {
 ProceduralMaps CobblestoneMaps(int size, uint32_t seed, int stones_per_side, float height_scale) {
   HeightAndAlbedo maps = Cobblestones(size, seed, stones_per_side);
   return FromLevels(std::move(maps.albedo), std::move(maps.height), height_scale, "cobblestone");
+}
+
+ProceduralMaps FractalTerrainMaps(const FractalTerrainParams& params, float height_scale) {
+  const std::vector<double> heights = RidgedMultifractal(params);
+  const double strength = static_cast<double>(height_scale) * params.size;
+  TextureLevel height{params.size, params.size, std::vector<uint32_t>(heights.size())};
+  for (size_t i = 0; i < heights.size(); ++i) {
+    height.texels[i] = PackRgba8(static_cast<uint32_t>(std::lround(heights[i] * 255.0)), 0, 0, 255);
+  }
+  // Normals from the unquantised heights: 8-bit steps times a mountain's strength would terrace.
+  return {Mipmapped(TerrainAlbedo(heights, params.size, strength), 4, "terrain-albedo"),
+          Mipmapped(std::move(height), 1, "terrain-height"),
+          Mipmapped(BakeNormalMap(heights, params.size, params.size, strength, /*wrap=*/true), 4, "terrain-normal")};
 }
 
 }  // namespace knurl

@@ -236,10 +236,19 @@ TextureLevel BakeNormalMap(const TextureLevel& height, double strength, bool wra
                                 std::to_string(h) + " with " +
                                 std::to_string(height.texels.size()) + " texels");
   }
+  std::vector<double> heights(height.texels.size());
+  for (size_t i = 0; i < heights.size(); ++i) heights[i] = Channel(height.texels[i], 0) / 255.0;
+  return BakeNormalMap(heights, w, h, strength, wrap);
+}
+
+TextureLevel BakeNormalMap(std::span<const double> heights, int w, int h, double strength, bool wrap) {
+  if (w < 1 || h < 1 || heights.size() != static_cast<size_t>(w) * h) {
+    throw std::invalid_argument("BakeNormalMap: height field is " + std::to_string(w) + "x" +
+                                std::to_string(h) + " with " + std::to_string(heights.size()) +
+                                " values");
+  }
   if (!std::isfinite(strength)) throw std::invalid_argument("BakeNormalMap: strength not finite");
-  const auto at = [&](int x, int y) {
-    return Channel(height.texels[static_cast<size_t>(y) * w + x], 0) / 255.0;
-  };
+  const auto at = [&](int x, int y) { return heights[static_cast<size_t>(y) * w + x]; };
   // dh per texel along one axis at index i of `size`: central difference (i+1, i-1), wrapped, or
   // with the neighbours clamped, which makes it one-sided at the borders (0 when size is 1).
   const auto slope = [wrap](int i, int size, const auto& sample) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <glm/glm.hpp>
 
 #include "techniques/texture.h"
@@ -52,6 +53,9 @@ HeightAndAlbedo Cobblestones(int size, uint32_t seed, int stones_per_side = 8);
 // n = normalize(-s*dhdx, -s*dhdy, 1) with s = strength, the height of h = 1 in texels. wrap:
 // indices wrap around (for tiling textures); otherwise the border texels use one-sided differences.
 TextureLevel BakeNormalMap(const TextureLevel& height, double strength, bool wrap);
+// The same bake from unquantised heights (row-major, width x height, in units of white): for height
+// fields whose slopes 8-bit steps would terrace (e.g. fractal_terrain.h).
+TextureLevel BakeNormalMap(std::span<const double> heights, int width, int height, double strength, bool wrap);
 
 // Switches a normal map between the OpenGL (+y = +v, green up) and DirectX (+y = -v) conventions:
 // G = 255 - G. Its own inverse.

@@ -68,6 +68,7 @@ struct Scene {
   int width = 1280;
   int height = 720;
   bool linear_output = false;  // bench scenes: linear UNORM8 like the GL spec; others: sRGB
+  bool shadows = false;        // shadow map on unless the command line says otherwise (landscape)
   Turntable turntable;
 };
 
