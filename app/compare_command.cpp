@@ -85,7 +85,9 @@ Command AddCompareCommand(CLI::App& app) {
       if (*csv) {
         std::printf("%s,%.3f,%zu\n", name, ms, stats.set_up_triangles);
       } else {
-        std::printf("%-18s %8.2f ms  %zu triangles\n", name, ms, stats.set_up_triangles);
+        // Submitted: the mesh's triangles, or for displacement the micro-triangles it diced.
+        std::printf("%-18s %8.2f ms  %zu triangles set up of %zu submitted\n", name, ms, stats.set_up_triangles,
+                    stats.submitted_triangles);
       }
       progress.Step(name);
     }

@@ -48,7 +48,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--normal-space", o.normal_space, "space of the normal map: tangent|object|world (world: the scene's cube map by direction, else the map by uv)");
   c.add_option("--lighting-space", o.lighting_space,
                "tangent-per-vertex (L, V by the transposed TBN per vertex, interpolated)|world-per-pixel (default)");
-  c.add_option("--normal-format", o.normal_format, "normal map channels kept: rgb|rg (z rebuilt)");
+  c.add_option("--normal-format", o.normal_format, "normal map channels kept in memory: rgb (RGBA8, 4 bytes/texel)|rg (RG8, 2 bytes/texel, z rebuilt; tangent space only)");
   c.add_flag("--normal-green-down", o.normal_green_down, "normal map is DirectX-style (green = -Y)");
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
   c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));

@@ -145,7 +145,7 @@ Scene Landscape() {
   s.description = "Musgrave's ridged multifractal terrain, displaced";
   // Over a valley floor (terrain about 0.1 high here), looking across it at the ranges beyond.
   s.camera.eye = {-1.8f, 0.55f, 10.0f};
-  s.camera.target = {-2.6f, -0.15f, 0.0f};
+  s.camera.target = {-2.6f, 0.0f, 0.0f};
   s.camera.fov_y_degrees = 35.0f;
   s.camera.far_plane = 60.0f;
   s.light.direction = glm::normalize(glm::vec3(-0.9f, 0.18f, -0.1f));  // from the left, 11 degrees up

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <tbb/parallel_for.h>
+
 namespace knurl {
 namespace {
 
@@ -40,7 +42,7 @@ class PeriodicGradientNoise {
     const double x = u * period_, y = v * period_;
     const double fx0 = std::floor(x), fy0 = std::floor(y);
     const int x0 = Wrap(static_cast<int>(fx0)), y0 = Wrap(static_cast<int>(fy0));
-    const int x1 = Wrap(x0 + 1), y1 = Wrap(y0 + 1);
+    const int x1 = x0 + 1 == period_ ? 0 : x0 + 1, y1 = y0 + 1 == period_ ? 0 : y0 + 1;
     const double dx = x - fx0, dy = y - fy0;
     const auto corner = [&](int cx, int cy, double ox, double oy) {
       const Gradient& g = gradients_[static_cast<size_t>(cy) * period_ + cx];
@@ -59,7 +61,8 @@ class PeriodicGradientNoise {
   };
   // 6t^5 - 15t^4 + 10t^3: C2 across cells, so the terrain's normals have no creases at the lattice.
   static double Fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
-  int Wrap(int i) const { return ((i % period_) + period_) % period_; }
+  // i mod period, non-negative; inside the tile (the common case) without a division.
+  int Wrap(int i) const { return i >= 0 && i < period_ ? i : ((i % period_) + period_) % period_; }
 
   int period_;
   std::vector<Gradient> gradients_;
@@ -86,8 +89,11 @@ std::vector<double> RidgedMultifractal(const FractalTerrainParams& p) {
   }
   std::vector<PeriodicGradientNoise> octaves;
   for (int i = 0; i < p.octaves; ++i) octaves.emplace_back(p.base_period << i, p.seed + 7919u * i);
+  std::vector<double> weights(p.octaves);
+  for (int i = 0; i < p.octaves; ++i) weights[i] = std::exp2(-i * p.h);
   std::vector<double> heights(static_cast<size_t>(p.size) * p.size);
-  for (int y = 0; y < p.size; ++y) {
+  // Rows are independent: in parallel, each written by one task, so the result is the same.
+  tbb::parallel_for(0, p.size, [&](int y) {
     for (int x = 0; x < p.size; ++x) {
       const double u = (x + 0.5) / p.size, v = (y + 0.5) / p.size;  // texel centres
       double signal = p.offset - std::abs(octaves[0](u, v));
@@ -97,11 +103,11 @@ std::vector<double> RidgedMultifractal(const FractalTerrainParams& p) {
         const double weight = std::clamp(signal * p.gain, 0.0, 1.0);
         signal = p.offset - std::abs(octaves[i](u, v));
         signal *= signal * weight;
-        result += signal * std::exp2(-i * p.h);
+        result += signal * weights[i];
       }
       heights[static_cast<size_t>(y) * p.size + x] = result;
     }
-  }
+  });
   const auto [lo, hi] = std::minmax_element(heights.begin(), heights.end());
   const double low = *lo, range = std::max(*hi - *lo, 1e-12);
   for (double& h : heights) h = std::pow((h - low) / range, p.exponent);
@@ -121,7 +127,7 @@ TextureLevel TerrainAlbedo(const std::vector<double>& heights, int size, double 
     return heights[static_cast<size_t>((y + size) % size) * size + (x + size) % size];
   };
   TextureLevel albedo{size, size, std::vector<uint32_t>(static_cast<size_t>(size) * size)};
-  for (int y = 0; y < size; ++y) {
+  tbb::parallel_for(0, size, [&](int y) {
     for (int x = 0; x < size; ++x) {
       const double h = at(x, y);
       // Rise per unit run: the central-difference gradient scaled by the height of white in texels.
@@ -141,7 +147,7 @@ TextureLevel TerrainAlbedo(const std::vector<double>& heights, int size, double 
       }
       albedo.texels[static_cast<size_t>(y) * size + x] = PackRgba8(Quantize8(c[0]), Quantize8(c[1]), Quantize8(c[2]), 255);
     }
-  }
+  });
   return albedo;
 }
 

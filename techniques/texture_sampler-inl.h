@@ -1,9 +1,9 @@
 // SIMD texture sampling for fragment functors: per-lane LOD from quad derivatives, bilinear and
 // trilinear filtering of RGBA8 mip chains with repeat / clamp / mirror wrap, and a one-gather
 // bilinear height fetch from the packed 2x2-footprint layout and two-channel sampling of the RG8
-// layout (texture_view.h). Matches the scalar
-// reference in texture_sampler_reference.h (tests compare them). Inactive lanes are sampled too
-// (their coordinates are sanitised, never used to index out of bounds).
+// layout (texture_view.h). Matches the scalar reference in texture_sampler_reference.h (tests
+// compare them). Inactive lanes are sampled too (their coordinates are sanitised, never used to
+// index out of bounds).
 #if defined(KNURL_TECHNIQUES_TEXTURE_SAMPLER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_TECHNIQUES_TEXTURE_SAMPLER_INL_H_
 #undef KNURL_TECHNIQUES_TEXTURE_SAMPLER_INL_H_

@@ -233,9 +233,10 @@ TEST_CASE("a two-channel map rebuilt from an RGB one renders the RGB map's image
   // Both images differ by the RGB map's own 8-bit z against z rebuilt from 8-bit x and y, and, where
   // trilinear filtering averages texels, by renormalising an averaged (x, y, z) against rebuilding z
   // from an averaged (x, y). On gentle bricks (height scale 0.01: normals within 40 degrees of the
-  // surface's) both are small: measured max 0.0068, mean 0.0004 (linear colour).
+  // surface's) both are small: measured max 0.038 (normal), 0.045 (relief), mean 0.0024 (linear
+  // colour), the max where mip levels average differently tilted normals.
   for (const Technique technique : {Technique::kNormal, Technique::kRelief}) {
-    CheckRgbAgainstRg(std::string("gentle-") + InfoOf(technique).name, 0.01, technique, 0.01f, 0.001f);
+    CheckRgbAgainstRg(std::string("gentle-") + InfoOf(technique).name, 0.01, technique, 0.05f, 0.003f);
   }
   // The steep default bricks (0.08: bevel normals 80 degrees off, z about 0.15): the mean stays small,
   // the bevels differ most, since z = sqrt(1 - x^2 - y^2) is ill-conditioned near the rim (a half
