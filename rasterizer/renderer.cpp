@@ -20,11 +20,23 @@ namespace {
 // chunks while bounding binned memory to a few dozen chunks.
 constexpr size_t kChunksPerWavePerThread = 8;
 
-void ClearTileBuffers(float* color, float* depth, const glm::vec4& clear_color) {
-  for (int channel = 0; channel < 4; ++channel) {
-    std::fill_n(color + channel * kPixelsPerTile, kPixelsPerTile, clear_color[channel]);
-  }
+// Clears the tile whose top row is frame row `tile_y0` of a frame `frame_height` rows high.
+void ClearTileBuffers(float* color, float* depth, const ClearColor& clear, int tile_y0, int frame_height) {
   std::fill_n(depth, kPixelsPerTile, 1.0f);
+  if (clear.top == clear.bottom) {
+    for (int channel = 0; channel < 4; ++channel) {
+      std::fill_n(color + channel * kPixelsPerTile, kPixelsPerTile, clear.top[channel]);
+    }
+    return;
+  }
+  for (int y = 0; y < kTileSize; ++y) {
+    // Rows below the frame are cleared too (never resolved): t past 1 is harmless.
+    const float t = (static_cast<float>(tile_y0 + y) + 0.5f) / static_cast<float>(frame_height);
+    const glm::vec4 row = clear.top + (clear.bottom - clear.top) * t;
+    for (int x = 0; x < kTileSize; ++x) {
+      for (int channel = 0; channel < 4; ++channel) color[channel * kPixelsPerTile + SwizzledPixelOffset(x, y)] = row[channel];
+    }
+  }
 }
 
 struct ChunkRef {
@@ -62,7 +74,7 @@ Renderer::Renderer(int threads)
 
 Renderer::~Renderer() = default;
 
-FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_color,
+FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                                  std::span<const DrawCommand> draws, OutputChannel output,
                                  const TileDone& tile_done) {
   FrameStats stats;
@@ -124,18 +136,19 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
           [&](const tbb::blocked_range<int>& range) {
             for (int tile = range.begin(); tile != range.end(); ++tile) {
               TileShadeJob job;
+              const int tile_y0 = (tile / target.TilesX()) * kTileSize;
               if (use_scratch) {
                 ScratchTile& scratch = impl_->scratch.local();
                 job.color = scratch.color.get();
                 job.depth = scratch.depth.get();
-                ClearTileBuffers(job.color, job.depth, clear_color);
+                ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
               } else {
                 job.color = target.TileColor(tile);
                 job.depth = target.TileDepth(tile);
-                if (!cleared) ClearTileBuffers(job.color, job.depth, clear_color);
+                if (!cleared) ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
               }
               job.tile_x0 = (tile % target.TilesX()) * kTileSize;
-              job.tile_y0 = (tile / target.TilesX()) * kTileSize;
+              job.tile_y0 = tile_y0;
               job.tile_w = std::min(kTileSize, target.Width() - job.tile_x0);
               job.tile_h = std::min(kTileSize, target.Height() - job.tile_y0);
               job.output = output;

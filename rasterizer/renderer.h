@@ -59,6 +59,14 @@ struct FrameStats {
   size_t peak_binned_bytes = 0;
 };
 
+// What a frame is cleared to: one colour, or a vertical gradient from `top` (pixel row 0, the top of
+// the image) to `bottom` (the last row), linear in the row's centre — a sky behind the draws.
+struct ClearColor {
+  glm::vec4 top, bottom;
+  ClearColor(const glm::vec4& color) : top(color), bottom(color) {}  // implicit: a flat clear is a colour
+  ClearColor(const glm::vec4& top_color, const glm::vec4& bottom_color) : top(top_color), bottom(bottom_color) {}
+};
+
 class Renderer {
  public:
   // threads == 0: all cores.
@@ -71,11 +79,11 @@ class Renderer {
   // tile's colour planes and depth (frame_buffer.h layout): to resolve it while it is in cache.
   using TileDone = std::function<void(int tile, const float* color, const float* depth)>;
 
-  // Clears `target` to `clear_color` / depth 1 and renders `draws` in order. With `tile_done`, a
+  // Clears `target` to `clear` / depth 1 and renders `draws` in order. With `tile_done`, a
   // frame that fits one wave renders each tile in a per-thread scratch tile and hands it over
   // without touching the frame buffer's storage (the fast path for 8-bit output); otherwise the
   // tiles live in `target`.
-  FrameStats RenderFrame(FrameBuffer& target, const glm::vec4& clear_color,
+  FrameStats RenderFrame(FrameBuffer& target, const ClearColor& clear,
                          std::span<const DrawCommand> draws,
                          OutputChannel output = OutputChannel::kColor, const TileDone& tile_done = {});
 

@@ -152,7 +152,8 @@ Scene Landscape() {
   s.light.color = glm::vec3(1.0f, 0.9f, 0.75f);                          // a low, warm sun
   s.light.ambient = 0.22f;                                               // sky light in the shadows
   s.light.specular = 0.04f;                                              // rock and grass are matte
-  s.clear_color = glm::vec4(0.34f, 0.52f, 0.80f, 1.0f);                  // linear sky blue
+  s.clear_color_top = glm::vec4(0.13f, 0.27f, 0.62f, 1.0f);  // linear: deep blue overhead,
+  s.clear_color = glm::vec4(0.55f, 0.66f, 0.80f, 1.0f);      // pale and hazy towards the horizon
   s.technique = Technique::kDisplacement;
   s.shadows = true;
   SceneObject terrain;

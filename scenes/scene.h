@@ -64,6 +64,8 @@ struct Scene {
   Lighting light;
   std::vector<SceneObject> objects;
   glm::vec4 clear_color{0.05f, 0.07f, 0.12f, 1.0f};
+  // A sky: the image's top row in this colour, fading linearly to clear_color at the bottom row.
+  std::optional<glm::vec4> clear_color_top;
   Technique technique = Technique::kNormal;  // default technique
   int width = 1280;
   int height = 720;

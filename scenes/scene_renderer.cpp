@@ -197,7 +197,11 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.command.geometry = draw.geometry.get();
     commands.push_back(draw.command);
   }
-  return renderer.RenderFrame(target, scene_.clear_color, commands, settings_.output, tile_done);
+  // The sky gradient in colour images only: debug views keep a flat background.
+  const ClearColor clear = settings_.output == OutputChannel::kColor && scene_.clear_color_top
+                               ? ClearColor(*scene_.clear_color_top, scene_.clear_color)
+                               : ClearColor(scene_.clear_color);
+  return renderer.RenderFrame(target, clear, commands, settings_.output, tile_done);
 }
 
 }  // namespace knurl
