@@ -227,8 +227,9 @@ Command AddCompareCommand(CLI::App& app) {
         if (*csv) {
           std::printf("%s,%.3f,%zu\n", name, timed.ms, timed.stats.set_up_triangles);
         } else {
-          std::printf("%-18s %8.2f ms  %zu triangles\n", name, timed.ms,
-                      timed.stats.set_up_triangles);
+          // Submitted: the mesh's triangles, or for displacement the micro-triangles it diced.
+          std::printf("%-18s %8.2f ms  %zu triangles set up of %zu submitted\n", name, timed.ms,
+                      timed.stats.set_up_triangles, timed.stats.submitted_triangles);
         }
       }
       grid.Put(static_cast<int>(i) + (exact ? 1 : 0), pixels, label);

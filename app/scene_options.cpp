@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "app/cli_parse.h"
@@ -107,7 +108,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--normal-space", o.normal_space, "space of the normal map: tangent|object|world (world: the scene's cube map by direction, else the map by uv)");
   c.add_option("--lighting-space", o.lighting_space,
                "tangent-per-vertex (L, V by the transposed TBN per vertex, interpolated)|world-per-pixel (default)");
-  c.add_option("--normal-format", o.normal_format, "normal map channels kept: rgb|rg (z rebuilt)");
+  c.add_option("--normal-format", o.normal_format, "normal map channels kept in memory: rgb (RGBA8, 4 bytes/texel)|rg (RG8, 2 bytes/texel, z rebuilt; tangent space only)");
   c.add_flag("--normal-green-down", o.normal_green_down, "normal map is DirectX-style (green = -Y)");
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
   c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));
@@ -166,13 +167,21 @@ Scene BuildScene(const SceneOptions& o) {
       scene.objects.push_back(std::move(object));
     }
   }
-  const int keep_normal_channels = o.normal_format && *o.normal_format == "rg" ? 2 : 4;
+  const bool two_channel_normals =
+      o.normal_format && PickByName<bool>("--normal-format", *o.normal_format, {{"rgb", false}, {"rg", true}});
+  // Two-channel maps keep only R and G in memory (2 bytes per texel); shared maps convert once.
+  std::map<const Texture*, std::shared_ptr<const Texture>> two_channel_copies;
+  const auto two_channel_copy = [&](const std::shared_ptr<const Texture>& normal) {
+    if (!normal || normal->format == TexelFormat::kRg8) return normal;
+    auto& copy = two_channel_copies[normal.get()];
+    if (!copy) copy = std::make_shared<Texture>(ToRg8(*normal));
+    return copy;
+  };
   for (SceneObject& object : scene.objects) {
     Material& m = object.material;
     if (o.albedo) m.albedo = std::make_shared<Texture>(LoadTexture(*o.albedo, ColorSpace::kSrgb, WrapMode::kRepeat));
     if (o.normal_map) {
-      m.normal = std::make_shared<Texture>(
-          LoadTexture(*o.normal_map, ColorSpace::kLinear, WrapMode::kRepeat, keep_normal_channels));
+      m.normal = std::make_shared<Texture>(LoadTexture(*o.normal_map, ColorSpace::kLinear, WrapMode::kRepeat));
     }
     if (o.height_map) {
       m.height = std::make_shared<Texture>(LoadTexture(*o.height_map, ColorSpace::kLinear, WrapMode::kRepeat, 1));
@@ -189,9 +198,8 @@ Scene BuildScene(const SceneOptions& o) {
                                                    {{"tangent-per-vertex", LightingSpace::kTangentPerVertex},
                                                     {"world-per-pixel", LightingSpace::kWorldPerPixel}});
     }
-    if (o.normal_format) {
-      p.normal_two_channel = PickByName<bool>("--normal-format", *o.normal_format, {{"rgb", false}, {"rg", true}});
-    }
+    if (o.normal_format) p.normal_two_channel = two_channel_normals;
+    if (p.normal_two_channel) m.normal = two_channel_copy(m.normal);
     p.normal_green_down = p.normal_green_down || o.normal_green_down;
     if (o.height_convention) {
       p.height_convention = PickByName<HeightConvention>(

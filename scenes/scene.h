@@ -57,7 +57,7 @@ struct Turntable {
   glm::vec3 axis{0.0f, 1.0f, 0.0f};
 };
 
-// A shadow map from the directional light (techniques/shadow_map.h); `--shadows` and its flags
+// A shadow map from the directional or spot light (techniques/shadow_map.h); `--shadows` and its flags
 // override it.
 struct ShadowSettings {
   bool enabled = false;
@@ -72,6 +72,8 @@ struct Scene {
   Lighting light;
   std::vector<SceneObject> objects;
   glm::vec4 clear_color{0.05f, 0.07f, 0.12f, 1.0f};
+  // A sky: the image's top row in this colour, fading linearly to clear_color at the bottom row.
+  std::optional<glm::vec4> clear_color_top;
   Technique technique = Technique::kNormal;  // default technique
   int width = 1280;
   int height = 720;

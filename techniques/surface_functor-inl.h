@@ -148,8 +148,9 @@ struct SurfaceFunctor {
       n.tangent = ToTangent(frame, n.world);
       return n;
     }
-    const Rgba texel = SampleSurfaceTexture(p.normal, u, v, uv, p.max_anisotropy);
-    const Vec3 decoded = DecodeNormal(p, texel);
+    const Vec3 decoded = p.normal.format == TexelFormat::kRg8
+                             ? DecodeNormalRg(p, SampleRgTrilinear(p.normal, u, v, LodOf(p.normal, uv)))
+                             : DecodeNormal(p, SampleSurfaceTexture(p.normal, u, v, uv, p.max_anisotropy));
     if (p.normal_space == NormalSpace::kTangent) {
       n.tangent = decoded;
       n.world = FromTangent(frame, decoded);
