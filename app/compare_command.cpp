@@ -18,7 +18,7 @@ namespace knurl::cli {
 namespace {
 
 constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-constexpr const char* kDefaultTechniques = "texture,normal,parallax,parallax-limited,steep,relief,pom,displacement";
+constexpr const char* kDefaultTechniques = "texture,normal,parallax,parallax-limited,steep,relief,relief-exact,pom,displacement";
 
 std::vector<Technique> ParseTechniqueList(const std::string& list) {
   std::vector<Technique> out;

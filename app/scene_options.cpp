@@ -55,10 +55,13 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--min-layers", o.min_layers, "search layers head-on")->check(CLI::Range(1, 512));
   c.add_option("--max-layers", o.max_layers, "search layers at grazing angles")->check(CLI::Range(1, 512));
   c.add_option("--refine-steps", o.refine_steps, "relief binary refinement steps")->check(CLI::Range(0, 32));
+  c.add_option("--exact-surface", o.exact_surface, "relief-exact: surface it hits, bilinear (default)|texel-flat");
+  c.add_option("--exact-step-cap", o.exact_step_cap, "relief-exact: traversal steps per ray before its fallback search")
+      ->check(CLI::Range(1, 65536));
   c.add_option("--self-shadow", o.self_shadow, "height-field self-shadowing: none|hard|soft");
   c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
-  c.add_flag("--depth-out", o.depth_out, "relief/pom/steep write the depth of the found intersection");
+  c.add_flag("--depth-out", o.depth_out, "relief/pom/steep/relief-exact write the depth of the found intersection");
   c.add_option("--shadows", o.shadows, "shadow map from the light: on|off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution")->check(CLI::Range(64, 8192))->capture_default_str();
   c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
@@ -152,6 +155,12 @@ Scene BuildScene(const SceneOptions& o) {
                                               {"soft", ShadowMode::kSoft}});
     }
     if (o.shadow_softness) p.shadow_softness = *o.shadow_softness;
+    if (o.exact_surface) {
+      p.exact_surface = PickByName<ExactSurface>("--exact-surface", *o.exact_surface,
+                                                 {{"bilinear", ExactSurface::kBilinear},
+                                                  {"texel-flat", ExactSurface::kTexelFlat}});
+    }
+    if (o.exact_step_cap) p.exact_step_cap = *o.exact_step_cap;
     p.discard_outside_uv = p.discard_outside_uv || o.discard_outside_uv;
     p.write_depth = p.write_depth || o.depth_out;
   }

@@ -70,6 +70,9 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     draw->params.height = object.material.height
                               ? Packed(object.material.height, PackedTexture::Layout::kHeightFootprint)
                               : white_;
+    if (draw->technique == Technique::kReliefExact) {
+      draw->params.height_bounds = MaxMip(*object.material.height, draw->params);
+    }
     if (draw->technique == Technique::kTexture && scene.linear_output) {
       draw->params.light.diffuse_only_no_ambient = true;  // bench-spec T
     }
@@ -85,6 +88,13 @@ const TextureView& SceneRenderer::Packed(const std::shared_ptr<const Texture>& t
                                          PackedTexture::Layout layout) {
   auto& slot = packed_[{texture.get(), static_cast<int>(layout)}];
   if (!slot) slot = std::make_unique<PackedTexture>(*texture, layout);
+  return slot->View();
+}
+
+const MaxMipView& SceneRenderer::MaxMip(const Texture& height, const SurfaceParams& params) {
+  const bool depth_convention = params.height_convention == HeightConvention::kDepth;
+  auto& slot = max_mips_[{&height, depth_convention, params.exact_surface}];
+  if (!slot) slot = std::make_unique<MaxMipChain>(height, depth_convention, params.exact_surface);
   return slot->View();
 }
 

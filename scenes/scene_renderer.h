@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "rasterizer/frame_buffer.h"
@@ -14,6 +15,7 @@
 #include "scenes/scene.h"
 #include "techniques/shadow_map.h"
 #include "techniques/surface_geometry.h"
+#include "techniques/max_mip_chain.h"
 #include "techniques/texture_view.h"
 
 namespace knurl {
@@ -48,6 +50,7 @@ class SceneRenderer {
  private:
   struct ObjectDraw;
   const TextureView& Packed(const std::shared_ptr<const Texture>& texture, PackedTexture::Layout layout);
+  const MaxMipView& MaxMip(const Texture& height, const SurfaceParams& params);
   // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry).
   std::unique_ptr<GeometrySource> MakeGeometry(size_t object, const glm::mat4& view_projection, int width,
                                                int height, float dice_scale) const;
@@ -58,6 +61,8 @@ class SceneRenderer {
   int width_, height_;
   std::map<std::pair<const Texture*, int>, std::unique_ptr<PackedTexture>> packed_;
   std::map<const CubeMap*, std::unique_ptr<PackedCubeMap>> packed_cubes_;
+  // relief-exact's chains, per height texture x depth convention x surface.
+  std::map<std::tuple<const Texture*, bool, ExactSurface>, std::unique_ptr<MaxMipChain>> max_mips_;
   std::vector<std::unique_ptr<ObjectDraw>> objects_;
   std::unique_ptr<FrameBuffer> shadow_frame_;
   std::vector<float> shadow_depth_;

@@ -13,6 +13,7 @@
 
 #include "rasterizer/tile_raster-inl.h"
 #include "techniques/cube_map_sampler-inl.h"
+#include "techniques/height_field_traversal-inl.h"
 #include "techniques/height_search-inl.h"
 #include "techniques/surface_params.h"
 #include "techniques/surface_shading-inl.h"
@@ -31,6 +32,7 @@ struct SurfaceFunctor {
   static constexpr bool kSearches =
       kTechnique == Technique::kSteep || kTechnique == Technique::kRelief || kTechnique == Technique::kPom;
   static constexpr bool kOffsets = kTechnique == Technique::kParallax || kTechnique == Technique::kParallaxLimited;
+  static constexpr bool kExact = kTechnique == Technique::kReliefExact;
 
   explicit SurfaceFunctor(const void* params) : p(*static_cast<const SurfaceParams*>(params)) {}
 
@@ -92,8 +94,25 @@ struct SurfaceFunctor {
                               p.self_shadow == ShadowMode::kSoft, p.shadow_softness, in.active);
         }
       }
+      if constexpr (kExact) {
+        // The exact first hit on the level-0 surface, whatever the pixel's footprint (no LOD).
+        const ExactSearchSettings exact{p.height_scale, p.exact_step_cap, p.max_layers, p.refine_steps};
+        const ExactHit hit = ExactViewHit(p.height_bounds, u, v, view_t.x, view_t.y, view_t.z, exact, in.active);
+        u = hit.u, v = hit.v, hit_depth = hit.depth;
+        if (p.self_shadow == ShadowMode::kHard) {
+          shadow = ExactSelfShadow(p.height_bounds, hit, light_t.x, light_t.y, light_t.z, exact, in.active);
+        } else if (p.self_shadow == ShadowMode::kSoft) {
+          // Tatarchuk's soft estimate needs the heights along the whole light ray, so it samples them
+          // as the other searches do, from the exact hit.
+          SearchState s;
+          s.u = u, s.v = v, s.depth = hit_depth;
+          const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, uv))};
+          shadow = SelfShadow(depth_at, s, light_t.x, light_t.y, light_t.z, p.height_scale, p.max_layers / 2, true,
+                              p.shadow_softness, in.active);
+        }
+      }
       if (p.shadow_map.depth) shadow = hn::Mul(shadow, ShadowMapVisibility(p.shadow_map, position, light_t.z));
-      if constexpr (kOffsets || kSearches) {
+      if constexpr (kOffsets || kSearches || kExact) {
         if (p.discard_outside_uv) {
           const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
           const MF inside = hn::And(hn::And(hn::Ge(u, zero), hn::Le(u, one)), hn::And(hn::Ge(v, zero), hn::Le(v, one)));

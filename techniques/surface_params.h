@@ -5,6 +5,7 @@
 #include <glm/glm.hpp>
 
 #include "techniques/cube_map.h"
+#include "techniques/max_mip_chain.h"
 #include "techniques/shadow_map.h"
 #include "techniques/texture_view.h"
 
@@ -63,6 +64,12 @@ struct SurfaceParams {
   int min_layers = 8;
   int max_layers = 32;
   int refine_steps = 6;
+  // relief-exact: the height map's max-mip chain (filled in at render time), the level-0 surface it
+  // hits, and the hierarchy iterations per ray before the fallback (height_field_traversal-inl.h;
+  // 128 covers more than 99.9 % of bench-wall's rays, README).
+  MaxMipView height_bounds;
+  ExactSurface exact_surface = ExactSurface::kBilinear;
+  int exact_step_cap = 128;
   ShadowMode self_shadow = ShadowMode::kNone;
   float shadow_softness = 4.0f;
   bool discard_outside_uv = false;  // silhouettes on non-tiling surfaces

@@ -8,6 +8,7 @@ namespace knurl {
 // Defined by the per-technique translation units (each compiled for every SIMD target).
 TileShadeFn NonSearchingShader(Technique technique);
 TileShadeFn HeightSearchShader(Technique technique, bool writes_depth);
+TileShadeFn ReliefExactShader(bool writes_depth);
 
 namespace {
 constexpr std::array kTechniques = {
@@ -19,6 +20,7 @@ constexpr std::array kTechniques = {
     TechniqueInfo{Technique::kSteep, "steep", "steep parallax: linear search in layers (McGuire 2005)", true},
     TechniqueInfo{Technique::kRelief, "relief", "relief mapping: linear + binary search (Policarpo 2005)", true},
     TechniqueInfo{Technique::kPom, "pom", "parallax occlusion mapping (Tatarchuk 2006)", true},
+    TechniqueInfo{Technique::kReliefExact, "relief-exact", "exact first hit by max-mip traversal (Tevs 2008, Drobot 2009)", true},
     TechniqueInfo{Technique::kDisplacement, "displacement", "tessellated and displaced geometry, normal mapped", true},
 };
 }  // namespace
@@ -51,6 +53,7 @@ TileShadeFn SurfaceShader(Technique technique, bool writes_depth) {
     case Technique::kSteep:
     case Technique::kRelief:
     case Technique::kPom: shader = HeightSearchShader(technique, writes_depth); break;
+    case Technique::kReliefExact: shader = ReliefExactShader(writes_depth); break;
   }
   if (!shader) throw std::runtime_error("knurl needs a CPU with SSSE3 or better");
   return shader;

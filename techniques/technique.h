@@ -20,6 +20,7 @@ enum class Technique {
   kSteep,            // McGuire & McGuire 2005
   kRelief,           // Policarpo, Oliveira & Comba 2005
   kPom,              // Tatarchuk 2006
+  kReliefExact,      // max-mip traversal to the exact first hit (Tevs et al. 2008, Drobot 2009)
   kDisplacement,     // pre-tessellated, displaced geometry shaded with normal mapping
 };
 

@@ -1,0 +1,327 @@
+// relief-exact's search: the first point where a ray meets the height field, found by descending the
+// max-mip chain of max_mip_chain.h (Tevs, Ihrke & Seidel 2008, "Maximum mipmaps for fast, accurate,
+// and scalable dynamic height field rendering"; Drobot 2009, "Quadtree displacement mapping with
+// height blending"). Per lane, at its current level: a cell whose bound the ray does not reach is
+// stepped over whole and the lane climbs a level; a cell it may hit makes it descend; at level 0 the
+// hit is solved in closed form against the cell's bilinear patch (or flat texel) and polished by one
+// Newton step. Lanes traverse independently: each has its own level and position, masks freeze the
+// lanes that are done, and the loop ends when none is left. Highway 1.0 has no masked gather, so a
+// finished lane keeps gathering one fixed (cached) cell; its state no longer changes.
+//
+// A ray is X(t) = X0 + t D in level-0 cell units with depth z(t) = z0 + t dz, t in [0, t_max]; it
+// hits where z(t) >= d(X(t)). The view ray enters at the polygon (z0 = 0, dz = 1, D = -g, t = depth);
+// the shadow ray leaves the hit towards the light (dz = -1) and is occluded if it hits at all.
+//
+// Step cap: after `step_cap` iterations a lane still searching gives up the hierarchy and finishes
+// with a relief-style search from its last safe point (the traversal is conservative: the ray has not
+// met the surface before t): `fallback_layers` linear steps over [t, t_max] on the level-0 surface,
+// then `refine_steps` bisections. So no height map costs more than step_cap + fallback_layers +
+// refine_steps fetches per pixel.
+#if defined(KNURL_TECHNIQUES_HEIGHT_FIELD_TRAVERSAL_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef KNURL_TECHNIQUES_HEIGHT_FIELD_TRAVERSAL_INL_H_
+#undef KNURL_TECHNIQUES_HEIGHT_FIELD_TRAVERSAL_INL_H_
+#else
+#define KNURL_TECHNIQUES_HEIGHT_FIELD_TRAVERSAL_INL_H_
+#endif
+
+#include <hwy/highway.h>
+
+#include "rasterizer/fragments-inl.h"
+#include "techniques/height_search-inl.h"
+#include "techniques/max_mip_chain.h"
+#include "techniques/texture_sampler-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace knurl {
+namespace HWY_NAMESPACE {
+
+#if HWY_TARGET != HWY_SCALAR
+
+// Cell selection looks this far ahead along the ray (level-0 cells along its faster axis), so a ray
+// sitting on a cell boundary picks the cell it is entering; at most this much of the ray is skipped
+// at a boundary. Above float's spacing where rays go (|X| < 2^12: 5e-4), far below a texel.
+constexpr float kCellNudge = 1.0f / 128.0f;
+// The shadow ray starts this far (in depth) above the hit, so the surface it leaves does not occlude
+// it: a quarter of one 8-bit height step.
+constexpr float kShadowStartOffset = 1.0e-3f;
+// Where the view ray starts its descent: a level whose cells (4 x 4 texels) are small enough that
+// rays landing near their start (most of a typical wall) descend in few steps, and that climbs as it
+// goes (measured on bench-wall: README, relief-exact).
+constexpr int kStartLevel = 2;
+
+struct TraversalRay {
+  VF x0, y0;   // start, level-0 cell units
+  VF dx, dy;   // travel per unit of t
+  VF z0, dz;   // depth at t = 0 and its change per unit of t
+  VF t_max;
+};
+
+struct TraversalHit {
+  VF t;         // the hit, or where the ray stopped
+  MF found;     // the ray met the surface in [0, t_max]
+  VF steps;     // hierarchy iterations (+ fallback fetches) per lane
+  MF capped;    // the lane hit the step cap and used the fallback
+};
+
+// 2^level as float, from the exponent bits (levels are small non-negative integers).
+HWY_INLINE VF Exp2Level(VI level, int sign) {
+  const DF df;
+  const DI di;
+  const VI exponent = sign > 0 ? hn::Add(level, hn::Set(di, 127)) : hn::Sub(hn::Set(di, 127), level);
+  return hn::BitCast(df, hn::ShiftLeft<23>(exponent));
+}
+
+// One axis of the cell at `level` around the (nudged) coordinate x: its index inside the tile and
+// its extent [lo, hi] in unwrapped level-0 units. Repeat wrap: tiles of `size0` cells.
+struct CellAxis {
+  VI index;
+  VF lo, hi;
+};
+HWY_INLINE CellAxis CellAlong(VF x, VF size0, VF inv_size0, VF cell, VF inv_cell, VF cells_in_level) {
+  const DF df;
+  const DI di;
+  const VF tile = hn::Mul(hn::Floor(hn::Mul(x, inv_size0)), size0);
+  const VF local = hn::Sub(x, tile);
+  const VF last = hn::Sub(cells_in_level, hn::Set(df, 1.0f));
+  const VF i = hn::Min(hn::Max(hn::Floor(hn::Mul(local, inv_cell)), hn::Zero(df)), last);
+  CellAxis a;
+  a.index = hn::ConvertTo(di, i);
+  a.lo = hn::MulAdd(i, cell, tile);
+  a.hi = hn::Add(tile, hn::Min(hn::Mul(hn::Add(i, hn::Set(df, 1.0f)), cell), size0));
+  return a;
+}
+
+// Parameter t where the ray leaves [lo, hi] along one axis (+infinity if it does not move in it).
+HWY_INLINE VF ExitAlong(VF x0, VF d, VF inv_d, VF lo, VF hi) {
+  const DF df;
+  const VF wall = hn::IfThenElse(hn::Gt(d, hn::Zero(df)), hn::Sub(hi, x0), hn::Sub(lo, x0));
+  return hn::IfThenElse(hn::Eq(d, hn::Zero(df)), hn::Set(df, 3.0e38f), hn::Mul(wall, inv_d));
+}
+
+// Depth at X on the level-0 surface, from the chain's level-0 cells: bilinear from the four corners,
+// or the texel's own depth on the texel-flat surface (its four bytes are equal).
+HWY_INLINE VF Level0Depth(const MaxMipView& m, VF x, VF y) {
+  const DF df;
+  const DI di;
+  const VF w = hn::Set(df, m.width), h = hn::Set(df, m.height);
+  const VF one = hn::Set(df, 1.0f);
+  const CellAxis cx = CellAlong(x, w, hn::Set(df, 1.0f / m.width), one, one, w);
+  const CellAxis cy = CellAlong(y, h, hn::Set(df, 1.0f / m.height), one, one, h);
+  const VI index = hn::Add(hn::Mul(cy.index, hn::Set(di, m.level_width[0])), cx.index);
+  const VU cell = hn::GatherIndex(DU(), m.cells, index);
+  const VF fx = hn::Min(hn::Max(hn::Sub(x, cx.lo), hn::Zero(df)), one);
+  const VF fy = hn::Min(hn::Max(hn::Sub(y, cy.lo), hn::Zero(df)), one);
+  const VF top = Lerp(UnpackChannel(cell, 0), UnpackChannel(cell, 8), fx);
+  const VF bottom = Lerp(UnpackChannel(cell, 16), UnpackChannel(cell, 24), fx);
+  return Lerp(top, bottom, fy);
+}
+
+// The step-cap fallback (see the header): linear steps over [t, t_max] until the ray is at or below
+// the level-0 surface, then bisection of the last step.
+HWY_INLINE void FallbackSearch(const MaxMipView& m, const TraversalRay& r, int layers, int refine_steps,
+                               TraversalHit& hit) {
+  const DF df;
+  const MF lanes = hit.capped;
+  const auto below = [&](VF t) {
+    const VF depth = Level0Depth(m, hn::MulAdd(t, r.dx, r.x0), hn::MulAdd(t, r.dy, r.y0));
+    return hn::Ge(hn::MulAdd(t, r.dz, r.z0), depth);
+  };
+  const VF step = hn::Div(hn::Max(hn::Sub(r.t_max, hit.t), hn::Zero(df)), hn::Set(df, static_cast<float>(layers)));
+  VF lo = hit.t, hi = hit.t;
+  MF going = lanes;
+  MF met = hn::And(lanes, below(hit.t));
+  going = hn::AndNot(met, going);
+  for (int i = 0; i < layers && !hn::AllFalse(df, going); ++i) {
+    lo = hn::IfThenElse(going, hi, lo);
+    hi = hn::IfThenElse(going, hn::Min(hn::Add(hi, step), r.t_max), hi);
+    hit.steps = hn::IfThenElse(going, hn::Add(hit.steps, hn::Set(df, 1.0f)), hit.steps);
+    const MF now = hn::And(going, below(hi));
+    met = hn::Or(met, now);
+    going = hn::AndNot(now, going);
+  }
+  for (int i = 0; i < refine_steps; ++i) {
+    const VF mid = hn::Mul(hn::Add(lo, hi), hn::Set(df, 0.5f));
+    const MF mid_below = below(mid);
+    hi = hn::IfThenElse(mid_below, mid, hi);
+    lo = hn::IfThenElse(mid_below, lo, mid);
+  }
+  hit.steps = hn::IfThenElse(met, hn::Add(hit.steps, hn::Set(df, static_cast<float>(refine_steps))), hit.steps);
+  hit.t = hn::IfThenElse(lanes, hn::IfThenElse(met, hi, r.t_max), hit.t);
+  hit.found = hn::Or(hit.found, met);
+}
+
+// The first t in [0, t_max] with z(t) >= d(X(t)) on the lanes in `active` (see the header).
+HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& r, int start_level, int step_cap,
+                                       int fallback_layers, int refine_steps, MF active) {
+  const DF df;
+  const DI di;
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const VF size_x = hn::Set(df, m.width), size_y = hn::Set(df, m.height);
+  const VF inv_size_x = hn::Set(df, 1.0f / m.width), inv_size_y = hn::Set(df, 1.0f / m.height);
+  const VI top = hn::Set(di, m.level_count - 1);
+  const VF inv_dx = hn::Div(one, r.dx), inv_dy = hn::Div(one, r.dy);
+  // The nudge goes along the ray, so the slower axis moves proportionally less.
+  const VF fastest = hn::Max(hn::Abs(r.dx), hn::Abs(r.dy));
+  const VF nudge_t = hn::IfThenElseZero(hn::Gt(fastest, zero), hn::Div(hn::Set(df, kCellNudge), fastest));
+  const VF nudge_x = hn::Mul(r.dx, nudge_t), nudge_y = hn::Mul(r.dy, nudge_t);
+
+  TraversalHit hit;
+  hit.t = zero;
+  hit.found = hn::FirstN(df, 0);
+  hit.steps = zero;
+  VI level = hn::Min(hn::Set(di, start_level), top);
+  MF going = active;
+  for (int i = 0; i < step_cap && !hn::AllFalse(df, going); ++i) {
+    const VF t = hit.t;
+    const VF x = hn::MulAdd(t, r.dx, r.x0), y = hn::MulAdd(t, r.dy, r.y0);
+    const VF cell = Exp2Level(level, 1), inv_cell = Exp2Level(level, -1);
+    const VF level_w = hn::ConvertTo(df, hn::GatherIndex(di, m.level_width, level));
+    const VF level_h = hn::ConvertTo(df, hn::GatherIndex(di, m.level_height, level));
+    const CellAxis cx = CellAlong(hn::Add(x, nudge_x), size_x, inv_size_x, cell, inv_cell, level_w);
+    const CellAxis cy = CellAlong(hn::Add(y, nudge_y), size_y, inv_size_y, cell, inv_cell, level_h);
+    const VI offset = hn::GatherIndex(di, m.level_offset, level);
+    VI index = hn::Add(offset, hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
+    index = hn::IfThenElseZero(hn::RebindMask(di, going), index);  // done lanes: one cached cell
+    const VU bytes = hn::GatherIndex(DU(), m.cells, index);
+    const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
+    const VF d01 = UnpackChannel(bytes, 16), d11 = UnpackChannel(bytes, 24);
+
+    // Where the ray leaves the cell (or its end).
+    const VF t_out = hn::Max(hn::Min(hn::Min(ExitAlong(r.x0, r.dx, inv_dx, cx.lo, cx.hi),
+                                             ExitAlong(r.y0, r.dy, inv_dy, cy.lo, cy.hi)), r.t_max), t);
+    const VF dt = hn::Sub(t_out, t);
+
+    // Inside the cell, F(tau) = z(t + tau) - d(X(t + tau)) = C + B tau + A tau^2: d is bilinear,
+    // d00 + e fx + f fy + g fx fy, and fx, fy move linearly with tau. Coarse cells and texel-flat
+    // texels have four equal bytes (e = f = g = 0): F is linear and the hit is where z reaches d.
+    const VF fx = hn::Sub(x, cx.lo), fy = hn::Sub(y, cy.lo);
+    const VF e = hn::Sub(d10, d00), f = hn::Sub(d01, d00);
+    const VF g = hn::Sub(hn::Add(d00, d11), hn::Add(d10, d01));
+    const VF d_in = hn::MulAdd(hn::Mul(g, fx), fy, hn::MulAdd(f, fy, hn::MulAdd(e, fx, d00)));
+    const VF c = hn::Sub(hn::MulAdd(t, r.dz, r.z0), d_in);
+    const VF b = hn::Sub(r.dz, hn::MulAdd(g, hn::MulAdd(fx, r.dy, hn::Mul(fy, r.dx)),
+                                          hn::MulAdd(e, r.dx, hn::Mul(f, r.dy))));
+    const VF a = hn::Neg(hn::Mul(g, hn::Mul(r.dx, r.dy)));
+    const auto value = [&](VF tau) { return hn::MulAdd(tau, hn::MulAdd(a, tau, b), c); };
+    const MF at_entry = hn::Ge(c, zero);
+    const MF at_exit = hn::Ge(value(dt), zero);
+    // A concave F (a < 0) may rise above 0 and fall back inside the cell: its peak decides.
+    const VF peak_tau = hn::Div(hn::Neg(b), hn::Add(a, a));
+    const MF peak_inside = hn::And(hn::Lt(a, zero), hn::And(hn::Gt(peak_tau, zero), hn::Lt(peak_tau, dt)));
+    const MF at_peak = hn::And(peak_inside, hn::Ge(value(peak_tau), zero));
+    const MF met = hn::And(going, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
+
+    // The smallest root in (0, dt]: q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2, roots q / a and c / q
+    // (the cancellation-free pair, Numerical Recipes 5.6); a = 0 leaves c / q = -c / b.
+    const VF disc = hn::Max(hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b)), zero);
+    const VF q = hn::Mul(hn::Set(df, -0.5f), hn::Add(b, hn::CopySign(hn::Sqrt(disc), b)));
+    const VF upper = hn::IfThenElse(at_exit, dt, peak_tau);
+    const VF slack = hn::MulAdd(upper, hn::Set(df, 1e-4f), hn::Set(df, 1e-7f));
+    const auto usable = [&](VF root) {
+      return hn::IfThenElse(hn::And(hn::Ge(root, zero), hn::Le(root, hn::Add(upper, slack))), root, hn::Set(df, 3.0e38f));
+    };
+    VF tau = hn::Min(usable(hn::Div(q, a)), usable(hn::Div(c, q)));
+    tau = hn::Min(tau, upper);  // rounding lost the root: the bracket's end is at or below the surface
+    // Final refinement: one Newton step on F from the closed-form root, kept inside the bracket.
+    const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
+    const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
+    tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), upper), tau);
+    tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
+
+    const MF leaf = hn::RebindMask(df, hn::Eq(level, hn::Zero(di)));
+    const MF done = hn::And(met, leaf);
+    const MF descend = hn::AndNot(leaf, met);
+    const MF advance = hn::AndNot(met, going);
+    hit.t = hn::IfThenElse(met, hn::Add(t, tau), hn::IfThenElse(advance, t_out, t));
+    level = hn::IfThenElse(hn::RebindMask(di, descend), hn::Sub(level, hn::Set(di, 1)), level);
+    level = hn::IfThenElse(hn::RebindMask(di, advance), hn::Min(hn::Add(level, hn::Set(di, 1)), top), level);
+    hit.steps = hn::IfThenElse(going, hn::Add(hit.steps, one), hit.steps);
+    hit.found = hn::Or(hit.found, done);
+    const MF ended = hn::And(advance, hn::Ge(t_out, r.t_max));  // left the slab without a hit
+    going = hn::AndNot(hn::Or(done, ended), going);
+  }
+  hit.capped = going;
+  if (!hn::AllFalse(df, going)) FallbackSearch(m, r, fallback_layers, refine_steps, hit);
+  return hit;
+}
+
+// Per-pixel constants of relief-exact's searches.
+struct ExactSearchSettings {
+  float scale;         // height scale, UV units per unit of depth
+  int step_cap;        // hierarchy iterations per ray before the fallback
+  int fallback_layers; // the fallback's linear steps
+  int refine_steps;    // the fallback's bisections
+};
+
+struct ExactHit {
+  VF u, v, depth;  // the hit in UV, and its depth below the polygon
+  VF steps;
+  MF capped;
+};
+
+// Level-0 cell coordinate of texture coordinate u on the chosen surface.
+HWY_INLINE VF CellCoordinate(const MaxMipView& m, VF u, float size) {
+  const DF df;
+  const VF x = hn::Mul(u, hn::Set(df, size));
+  return m.surface == ExactSurface::kBilinear ? hn::Sub(x, hn::Set(df, 0.5f)) : x;
+}
+
+// The view ray of tangent-space direction (vx, vy, vz) (towards the eye) entering at (u, v): the
+// parallax family's ray uv(s) = uv - s scale v.xy / max(v.z, kMinViewZ), s = depth.
+HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, VF vz,
+                                 const ExactSearchSettings& s, MF active) {
+  const DF df;
+  const VF travel = hn::Div(hn::Set(df, s.scale), hn::Max(vz, hn::Set(df, kMinViewZ)));
+  const VF gu = hn::Mul(vx, travel), gv = hn::Mul(vy, travel);  // UV per unit of depth
+  // Start inside the first tile: a whole number of tiles changes nothing on a repeating field and
+  // keeps the cell coordinates small (float precision).
+  const VF u_start = hn::Sub(u, hn::Floor(u)), v_start = hn::Sub(v, hn::Floor(v));
+  TraversalRay r;
+  r.x0 = CellCoordinate(m, u_start, m.width);
+  r.y0 = CellCoordinate(m, v_start, m.height);
+  r.dx = hn::Neg(hn::Mul(gu, hn::Set(df, m.width)));
+  r.dy = hn::Neg(hn::Mul(gv, hn::Set(df, m.height)));
+  r.z0 = hn::Zero(df);
+  r.dz = hn::Set(df, 1.0f);
+  r.t_max = hn::Set(df, 1.0f);  // d <= 1: the ray meets the floor by depth 1 at the latest
+  const TraversalHit t = TraverseMaxMip(m, r, kStartLevel, s.step_cap, s.fallback_layers, s.refine_steps, active);
+  ExactHit hit;
+  hit.depth = t.t;
+  hit.u = hn::NegMulAdd(t.t, gu, u);
+  hit.v = hn::NegMulAdd(t.t, gv, v);
+  hit.steps = t.steps;
+  hit.capped = t.capped;
+  return hit;
+}
+
+// Hard self-shadowing by the same traversal: the ray from the hit towards the tangent-space light
+// (lx, ly, lz) rises to the polygon (depth 0); 0 if it meets the surface on the way, else 1.
+// Lights below the horizon (lz <= 0) shadow, as SelfShadow does.
+HWY_INLINE VF ExactSelfShadow(const MaxMipView& m, const ExactHit& hit, VF lx, VF ly, VF lz,
+                              const ExactSearchSettings& s, MF active) {
+  const DF df;
+  const MF facing = hn::Gt(lz, hn::Zero(df));
+  const VF travel = hn::Div(hn::Set(df, s.scale), hn::Max(lz, hn::Set(df, kMinViewZ)));
+  const VF u_start = hn::Sub(hit.u, hn::Floor(hit.u)), v_start = hn::Sub(hit.v, hn::Floor(hit.v));
+  TraversalRay r;
+  r.x0 = CellCoordinate(m, u_start, m.width);
+  r.y0 = CellCoordinate(m, v_start, m.height);
+  r.dx = hn::Mul(hn::Mul(lx, travel), hn::Set(df, m.width));
+  r.dy = hn::Mul(hn::Mul(ly, travel), hn::Set(df, m.height));
+  r.z0 = hn::Sub(hit.depth, hn::Set(df, kShadowStartOffset));
+  r.dz = hn::Set(df, -1.0f);
+  r.t_max = r.z0;  // the ray is above every surface point once it reaches depth 0
+  const MF going = hn::And(active, hn::And(facing, hn::Gt(r.z0, hn::Zero(df))));
+  // Shadow rays start on the surface: begin at level 0, where the surface they leave is resolved.
+  const TraversalHit t = TraverseMaxMip(m, r, 0, s.step_cap, s.fallback_layers, 0, going);
+  const VF lit = hn::IfThenElseZero(hn::Not(t.found), hn::Set(df, 1.0f));
+  return hn::IfThenElse(facing, lit, hn::Zero(df));
+}
+
+#endif  // HWY_TARGET != HWY_SCALAR
+
+}  // namespace HWY_NAMESPACE
+}  // namespace knurl
+HWY_AFTER_NAMESPACE();
+
+#endif  // include guard
