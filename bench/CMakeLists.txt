@@ -5,7 +5,8 @@ if(knurl_bench_sources)
   add_executable(knurl_microbench ${knurl_bench_sources}
                  ${CMAKE_SOURCE_DIR}/tests/rasterizer/test_functors.cpp
                  ${CMAKE_SOURCE_DIR}/tests/rasterizer/raster_test_util.cpp
-                 ${CMAKE_SOURCE_DIR}/tests/techniques/height_search_kernels.cpp)
+                 ${CMAKE_SOURCE_DIR}/tests/techniques/height_search_kernels.cpp
+                 ${CMAKE_SOURCE_DIR}/tests/techniques/relief_exact_kernels.cpp)
   target_include_directories(knurl_microbench PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(knurl_microbench PRIVATE knurl_scenes benchmark::benchmark benchmark::benchmark_main)
 endif()

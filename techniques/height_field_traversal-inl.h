@@ -24,6 +24,8 @@
 #define KNURL_TECHNIQUES_HEIGHT_FIELD_TRAVERSAL_INL_H_
 #endif
 
+#include <algorithm>
+
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
@@ -37,10 +39,11 @@ namespace HWY_NAMESPACE {
 
 #if HWY_TARGET != HWY_SCALAR
 
-// Cell selection looks this far ahead along the ray (level-0 cells along its faster axis), so a ray
-// sitting on a cell boundary picks the cell it is entering; at most this much of the ray is skipped
-// at a boundary. Above float's spacing where rays go (|X| < 2^12: 5e-4), far below a texel.
-constexpr float kCellNudge = 1.0f / 128.0f;
+// A ray that has just stepped out of a cell sits on its boundary; it picks the cell it enters by
+// looking this far past the boundary along the axis it crossed, in level-0 cells per cell of texture
+// size: 2^-19 W is 16 float ulps at the 2W a ray reaches, and 1/512 texel at W = 1024. Only the cell
+// choice moves: the new cell is tested from the ray's true position, so nothing in it is skipped.
+constexpr float kCellNudgePerSize = 1.0f / 524288.0f;
 // The shadow ray starts this far (in depth) above the hit, so the surface it leaves does not occlude
 // it: a quarter of one 8-bit height step.
 constexpr float kShadowStartOffset = 1.0e-3f;
@@ -160,10 +163,9 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
   const VF inv_size_x = hn::Set(df, 1.0f / m.width), inv_size_y = hn::Set(df, 1.0f / m.height);
   const VI top = hn::Set(di, m.level_count - 1);
   const VF inv_dx = hn::Div(one, r.dx), inv_dy = hn::Div(one, r.dy);
-  // The nudge goes along the ray, so the slower axis moves proportionally less.
-  const VF fastest = hn::Max(hn::Abs(r.dx), hn::Abs(r.dy));
-  const VF nudge_t = hn::IfThenElseZero(hn::Gt(fastest, zero), hn::Div(hn::Set(df, kCellNudge), fastest));
-  const VF nudge_x = hn::Mul(r.dx, nudge_t), nudge_y = hn::Mul(r.dy, nudge_t);
+  const VF nudge = hn::Set(df, kCellNudgePerSize * std::max(m.width, m.height) + 1.0f / 65536.0f);
+  const VF nudge_dx = hn::CopySign(nudge, r.dx), nudge_dy = hn::CopySign(nudge, r.dy);
+  VF nudge_x = zero, nudge_y = zero;  // on lanes sitting on the boundary they just crossed
 
   TraversalHit hit;
   hit.t = zero;
@@ -175,8 +177,8 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
     const VF t = hit.t;
     const VF x = hn::MulAdd(t, r.dx, r.x0), y = hn::MulAdd(t, r.dy, r.y0);
     const VF cell = Exp2Level(level, 1), inv_cell = Exp2Level(level, -1);
-    const VF level_w = hn::ConvertTo(df, hn::GatherIndex(di, m.level_width, level));
-    const VF level_h = hn::ConvertTo(df, hn::GatherIndex(di, m.level_height, level));
+    // Level k has ceil(W / 2^k) cells across (max_mip_chain.h); W 2^-k is exact in float.
+    const VF level_w = hn::Ceil(hn::Mul(size_x, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y, inv_cell));
     const CellAxis cx = CellAlong(hn::Add(x, nudge_x), size_x, inv_size_x, cell, inv_cell, level_w);
     const CellAxis cy = CellAlong(hn::Add(y, nudge_y), size_y, inv_size_y, cell, inv_cell, level_h);
     const VI offset = hn::GatherIndex(di, m.level_offset, level);
@@ -187,8 +189,8 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
     const VF d01 = UnpackChannel(bytes, 16), d11 = UnpackChannel(bytes, 24);
 
     // Where the ray leaves the cell (or its end).
-    const VF t_out = hn::Max(hn::Min(hn::Min(ExitAlong(r.x0, r.dx, inv_dx, cx.lo, cx.hi),
-                                             ExitAlong(r.y0, r.dy, inv_dy, cy.lo, cy.hi)), r.t_max), t);
+    const VF exit_x = ExitAlong(r.x0, r.dx, inv_dx, cx.lo, cx.hi), exit_y = ExitAlong(r.y0, r.dy, inv_dy, cy.lo, cy.hi);
+    const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r.t_max), t);
     const VF dt = hn::Sub(t_out, t);
 
     // Inside the cell, F(tau) = z(t + tau) - d(X(t + tau)) = C + B tau + A tau^2: d is bilinear,
@@ -203,29 +205,27 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
                                           hn::MulAdd(e, r.dx, hn::Mul(f, r.dy))));
     const VF a = hn::Neg(hn::Mul(g, hn::Mul(r.dx, r.dy)));
     const auto value = [&](VF tau) { return hn::MulAdd(tau, hn::MulAdd(a, tau, b), c); };
+    const VF disc = hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b));
     const MF at_entry = hn::Ge(c, zero);
     const MF at_exit = hn::Ge(value(dt), zero);
-    // A concave F (a < 0) may rise above 0 and fall back inside the cell: its peak decides.
-    const VF peak_tau = hn::Div(hn::Neg(b), hn::Add(a, a));
-    const MF peak_inside = hn::And(hn::Lt(a, zero), hn::And(hn::Gt(peak_tau, zero), hn::Lt(peak_tau, dt)));
-    const MF at_peak = hn::And(peak_inside, hn::Ge(value(peak_tau), zero));
+    // A concave F (a < 0) may rise above 0 and fall back inside the cell. Its peak -b / 2a lies in
+    // (0, dt) iff 0 < b < -2a dt, and F there, c - b^2 / 4a, is >= 0 iff b^2 - 4ac >= 0.
+    const MF at_peak = hn::And(hn::And(hn::Lt(a, zero), hn::Gt(b, zero)),
+                               hn::And(hn::Lt(b, hn::Mul(hn::Set(df, -2.0f), hn::Mul(a, dt))), hn::Ge(disc, zero)));
     const MF met = hn::And(going, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
 
-    // The smallest root in (0, dt]: q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2, roots q / a and c / q
-    // (the cancellation-free pair, Numerical Recipes 5.6); a = 0 leaves c / q = -c / b.
-    const VF disc = hn::Max(hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b)), zero);
-    const VF q = hn::Mul(hn::Set(df, -0.5f), hn::Add(b, hn::CopySign(hn::Sqrt(disc), b)));
-    const VF upper = hn::IfThenElse(at_exit, dt, peak_tau);
-    const VF slack = hn::MulAdd(upper, hn::Set(df, 1e-4f), hn::Set(df, 1e-7f));
-    const auto usable = [&](VF root) {
-      return hn::IfThenElse(hn::And(hn::Ge(root, zero), hn::Le(root, hn::Add(upper, slack))), root, hn::Set(df, 3.0e38f));
-    };
-    VF tau = hn::Min(usable(hn::Div(q, a)), usable(hn::Div(c, q)));
-    tau = hn::Min(tau, upper);  // rounding lost the root: the bracket's end is at or below the surface
-    // Final refinement: one Newton step on F from the closed-form root, kept inside the bracket.
+    // The first root in (0, dt] when F(0) = c < 0 (Numerical Recipes 5.6's cancellation-free
+    // forms): for b > 0 it is 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for
+    // b <= 0 only a convex F (a > 0) comes back up, at (sqrt(disc) - b) / 2a.
+    const VF root_disc = hn::Sqrt(hn::Max(disc, zero));
+    const MF rising = hn::Gt(b, zero);
+    const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
+    const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
+    VF tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
+    // Final refinement: one Newton step on F from the closed-form root, kept inside the cell.
     const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
     const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
-    tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), upper), tau);
+    tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
     tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
 
     const MF leaf = hn::RebindMask(df, hn::Eq(level, hn::Zero(di)));
@@ -233,6 +233,13 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
     const MF descend = hn::AndNot(leaf, met);
     const MF advance = hn::AndNot(met, going);
     hit.t = hn::IfThenElse(met, hn::Add(t, tau), hn::IfThenElse(advance, t_out, t));
+    // Advanced lanes sit on the boundary they crossed; a lane descending where it stands keeps its
+    // nudge (it is still on that boundary); one that moved inside the cell needs none.
+    const MF stays = hn::Eq(tau, zero);
+    nudge_x = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_x, t_out), nudge_dx),
+                             hn::IfThenElseZero(stays, nudge_x));
+    nudge_y = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_y, t_out), nudge_dy),
+                             hn::IfThenElseZero(stays, nudge_y));
     level = hn::IfThenElse(hn::RebindMask(di, descend), hn::Sub(level, hn::Set(di, 1)), level);
     level = hn::IfThenElse(hn::RebindMask(di, advance), hn::Min(hn::Add(level, hn::Set(di, 1)), top), level);
     hit.steps = hn::IfThenElse(going, hn::Add(hit.steps, one), hit.steps);

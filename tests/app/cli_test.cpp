@@ -70,7 +70,7 @@ TEST_CASE("render writes the image it names and list names every technique", "[c
   const KnurlRun list = RunKnurl("list");
   REQUIRE(list.exit_code == 0);
   const std::string& listing = list.out;
-  for (const char* name : {"texture", "normal", "bump", "parallax", "parallax-limited", "steep", "relief", "pom",
+  for (const char* name : {"texture", "normal", "bump", "parallax", "parallax-limited", "steep", "relief", "relief-exact", "pom",
                            "displacement", "bench-wall", "bench-sphere"}) {
     CHECK(listing.find(name) != std::string::npos);
   }
@@ -78,10 +78,12 @@ TEST_CASE("render writes the image it names and list names every technique", "[c
 
 TEST_CASE("bad mesh files and lighting spaces give one error line and a non-zero exit", "[cli]") {
   const std::string out = OutputDir() + "/cli_out.png";
-  const std::array<std::pair<std::string, std::string>, 3> cases = {{
+  const std::array<std::pair<std::string, std::string>, 5> cases = {{
       {"render --mesh /no/such/mesh.glb -o " + out, "/no/such/mesh.glb"},
       {"render --mesh model.fbx -o " + out, "model.fbx"},
       {"render --lighting-space sideways -o " + out, "--lighting-space"},
+      {"render --technique relief-exact --exact-surface smooth -o " + out, "--exact-surface"},
+      {"render --technique relief-exact --exact-step-cap 0 -o " + out, "--exact-step-cap"},
   }};
   for (const auto& [arguments, mentioned] : cases) {
     const KnurlRun r = RunKnurl(arguments);

@@ -1,5 +1,5 @@
-// Depth out: relief with --depth-out writes the depth of the intersection it found, so a relief
-// surface meets other geometry where the true displaced surface would.
+// Depth out: relief and relief-exact with --depth-out write the depth of the intersection they found,
+// so a relief surface meets other geometry where the true displaced surface would.
 #include <catch2/catch.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -12,6 +12,8 @@
 namespace knurl::test {
 
 TEST_CASE("relief with depth out writes the depth of the surface it found", "[parallax][depth]") {
+  const Technique technique = GENERATE(Technique::kRelief, Technique::kReliefExact);
+  INFO("technique " << InfoOf(technique).name);
   constexpr int kSize = 128;
   constexpr float kScale = 0.1f;
   // Height 0 everywhere: the relief's surface is the plane kScale below the polygon.
@@ -41,8 +43,8 @@ TEST_CASE("relief with depth out writes the depth of the surface it found", "[pa
     }
     return depth;
   };
-  const auto relief = depth_of(Technique::kRelief, 0.0f, true);
-  const auto flat_relief = depth_of(Technique::kRelief, 0.0f, false);
+  const auto relief = depth_of(technique, 0.0f, true);
+  const auto flat_relief = depth_of(technique, 0.0f, false);
   const auto sunk_plane = depth_of(Technique::kTexture, -kScale, false);
   int compared = 0, worst_pixel = -1;
   float worst = 0.0f, moved = 0.0f;

@@ -10,14 +10,16 @@
 namespace knurl::test {
 
 TEST_CASE("discard outside uv cuts the relief quad's edge", "[parallax][silhouette]") {
-  auto render = [](bool discard) {
+  const Technique technique = GENERATE(Technique::kPom, Technique::kReliefExact);
+  INFO("technique " << InfoOf(technique).name);
+  auto render = [technique](bool discard) {
     Scene scene = MakeBuiltinScene("quad");
     scene.camera.eye = {1.4f, 0.9f, 1.2f};  // grazing enough that the search leaves [0,1] near edges
     scene.width = scene.height = 160;
     scene.clear_color = glm::vec4(0.0f);
     scene.objects[0].material.params.discard_outside_uv = discard;
     RenderSettings settings;
-    settings.technique = Technique::kPom;
+    settings.technique = technique;
     settings.output = OutputChannel::kUv;
     SceneRenderer scene_renderer(scene, settings);
     auto frame = std::make_unique<FrameBuffer>(160, 160);

@@ -1,0 +1,119 @@
+// Per-target drivers of height_field_traversal-inl.h for tests and benchmarks: load rays into
+// batches of lanes (the last ray repeated past the end), search, store the valid lanes back.
+#include "tests/techniques/relief_exact_kernels.h"
+
+#include <algorithm>
+#include <cstddef>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "tests/techniques/relief_exact_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "techniques/height_field_traversal-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace knurl::test {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_TARGET != HWY_SCALAR
+namespace kn = knurl::HWY_NAMESPACE;
+using kn::DF;
+using kn::MF;
+using kn::VF;
+
+constexpr size_t kMaxLanes = 16;  // DF is capped at 16 float lanes
+
+template <class T, class Get>
+HWY_INLINE VF Load(const std::vector<T>& items, size_t first, Get get) {
+  const DF df;
+  alignas(64) float lanes[kMaxLanes];
+  for (size_t j = 0; j < hn::Lanes(df); ++j) lanes[j] = get(items[std::min(first + j, items.size() - 1)]);
+  return hn::Load(df, lanes);
+}
+
+template <class T, class Put>
+HWY_INLINE void Store(VF value, size_t first, std::vector<T>& out, Put put) {
+  const DF df;
+  alignas(64) float lanes[kMaxLanes];
+  hn::Store(value, df, lanes);
+  for (size_t j = 0; j < hn::Lanes(df) && first + j < out.size(); ++j) put(out[first + j], lanes[j]);
+}
+
+kn::ExactSearchSettings Settings(const ExactSearchConfig& c) {
+  return {c.scale, c.step_cap, c.fallback_layers, c.refine_steps};
+}
+
+std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchConfig& config,
+                                   const std::vector<ViewRay>& rays) {
+  const DF df;
+  const MF all = hn::FirstN(df, hn::Lanes(df));
+  std::vector<ExactSearchHit> hits(rays.size());
+  for (size_t i = 0; i < rays.size(); i += hn::Lanes(df)) {
+    const kn::ExactHit h = kn::ExactViewHit(
+        chain, Load(rays, i, [](const ViewRay& r) { return r.u; }), Load(rays, i, [](const ViewRay& r) { return r.v; }),
+        Load(rays, i, [](const ViewRay& r) { return r.vx; }), Load(rays, i, [](const ViewRay& r) { return r.vy; }),
+        Load(rays, i, [](const ViewRay& r) { return r.vz; }), Settings(config), all);
+    Store(h.u, i, hits, [](ExactSearchHit& o, float x) { o.u = x; });
+    Store(h.v, i, hits, [](ExactSearchHit& o, float x) { o.v = x; });
+    Store(h.depth, i, hits, [](ExactSearchHit& o, float x) { o.depth = x; });
+    Store(h.steps, i, hits, [](ExactSearchHit& o, float x) { o.steps = x; });
+    Store(hn::IfThenElseZero(h.capped, hn::Set(df, 1.0f)), i, hits,
+          [](ExactSearchHit& o, float x) { o.capped = x > 0.5f; });
+  }
+  return hits;
+}
+
+std::vector<float> Shadow(const MaxMipView& chain, const ExactSearchConfig& config,
+                          const std::vector<ExactSearchHit>& hits, glm::vec3 light) {
+  const DF df;
+  const MF all = hn::FirstN(df, hn::Lanes(df));
+  std::vector<float> lit(hits.size());
+  for (size_t i = 0; i < hits.size(); i += hn::Lanes(df)) {
+    kn::ExactHit h;  // ExactSelfShadow reads the hit's position and depth only
+    h.u = Load(hits, i, [](const ExactSearchHit& x) { return x.u; });
+    h.v = Load(hits, i, [](const ExactSearchHit& x) { return x.v; });
+    h.depth = Load(hits, i, [](const ExactSearchHit& x) { return x.depth; });
+    h.steps = hn::Zero(df);
+    h.capped = hn::FirstN(df, 0);
+    const VF shadow = kn::ExactSelfShadow(chain, h, hn::Set(df, light.x), hn::Set(df, light.y), hn::Set(df, light.z),
+                                          Settings(config), all);
+    Store(shadow, i, lit, [](float& o, float x) { o = x; });
+  }
+  return lit;
+}
+
+size_t Lanes() { return hn::Lanes(DF()); }
+
+#else
+std::vector<ExactSearchHit> Search(const MaxMipView&, const ExactSearchConfig&, const std::vector<ViewRay>&) {
+  return {};
+}
+std::vector<float> Shadow(const MaxMipView&, const ExactSearchConfig&, const std::vector<ExactSearchHit>&, glm::vec3) {
+  return {};
+}
+size_t Lanes() { return 0; }
+#endif  // HWY_TARGET != HWY_SCALAR
+
+}  // namespace HWY_NAMESPACE
+}  // namespace knurl::test
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace knurl::test {
+HWY_EXPORT(Search);
+HWY_EXPORT(Shadow);
+HWY_EXPORT(Lanes);
+
+std::vector<ExactSearchHit> RunExactSearch(const MaxMipView& chain, const ExactSearchConfig& config,
+                                           const std::vector<ViewRay>& rays) {
+  return HWY_DYNAMIC_DISPATCH(Search)(chain, config, rays);
+}
+std::vector<float> RunExactShadow(const MaxMipView& chain, const ExactSearchConfig& config,
+                                  const std::vector<ExactSearchHit>& hits, glm::vec3 light) {
+  return HWY_DYNAMIC_DISPATCH(Shadow)(chain, config, hits, light);
+}
+size_t ExactSearchLanes() { return HWY_DYNAMIC_DISPATCH(Lanes)(); }
+}  // namespace knurl::test
+#endif  // HWY_ONCE
