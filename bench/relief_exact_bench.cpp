@@ -86,6 +86,7 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   static const std::vector<ViewRay> rays = BenchWallRays();
   ExactSearchConfig config;
   config.scale = static_cast<float>(bench_spec::kHeightScale);
+  config.start_level = static_cast<int>(state.range(0));
   std::vector<ExactSearchHit> hits;
   for (auto _ : state) {
     hits = knurl::test::RunExactSearch(BenchChain().View(), config, rays);
@@ -94,7 +95,8 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
   ReportSteps(state, hits);
 }
-BENCHMARK(BM_ExactSearchBenchWall)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+// The level the view ray starts at: 2 is relief-exact's (kExactStartLevel); the others show why.
+BENCHMARK(BM_ExactSearchBenchWall)->DenseRange(0, 4)->ArgName("start")->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {
   const float view_z = static_cast<float>(state.range(0)) / 100.0f;

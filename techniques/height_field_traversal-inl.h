@@ -47,10 +47,10 @@ constexpr float kCellNudgePerSize = 1.0f / 524288.0f;
 // The shadow ray starts this far (in depth) above the hit, so the surface it leaves does not occlude
 // it: a quarter of one 8-bit height step.
 constexpr float kShadowStartOffset = 1.0e-3f;
-// Where the view ray starts its descent: a level whose cells (4 x 4 texels) are small enough that
-// rays landing near their start (most of a typical wall) descend in few steps, and that climbs as it
-// goes (measured on bench-wall: README, relief-exact).
-constexpr int kStartLevel = 2;
+// Where the view ray starts its descent by default: a level whose cells (4 x 4 texels) are small
+// enough that rays landing near their start (most of a typical wall) descend in few steps, and that
+// climbs as it goes (start levels 0 to 4 measured on bench-wall: README, relief-exact).
+constexpr int kExactStartLevel = 2;
 
 struct TraversalRay {
   VF x0, y0;   // start, level-0 cell units
@@ -258,6 +258,7 @@ struct ExactSearchSettings {
   int step_cap;        // hierarchy iterations per ray before the fallback
   int fallback_layers; // the fallback's linear steps
   int refine_steps;    // the fallback's bisections
+  int start_level = kExactStartLevel;
 };
 
 struct ExactHit {
@@ -291,7 +292,7 @@ HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, 
   r.z0 = hn::Zero(df);
   r.dz = hn::Set(df, 1.0f);
   r.t_max = hn::Set(df, 1.0f);  // d <= 1: the ray meets the floor by depth 1 at the latest
-  const TraversalHit t = TraverseMaxMip(m, r, kStartLevel, s.step_cap, s.fallback_layers, s.refine_steps, active);
+  const TraversalHit t = TraverseMaxMip(m, r, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active);
   ExactHit hit;
   hit.depth = t.t;
   hit.u = hn::NegMulAdd(t.t, gu, u);

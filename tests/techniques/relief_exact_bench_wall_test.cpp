@@ -17,8 +17,9 @@
 namespace knurl::test {
 namespace {
 
-// Every kStride-th pixel in x and y: ~83k of bench-wall's 1.3M covered pixels, a regular grid, so
-// the share is the frame's share to well under 0.1 % while the double march stays within seconds.
+// Every kStride-th pixel in x and y: 82k of bench-wall's 1.31M covered pixels. Measured once on all
+// of them (kStride = 1, 34 s): relief-exact 99.99 %, relief 91.64 %, pom 82.52 %; this grid gives
+// 99.99 %, 91.86 %, 82.44 % in under 4 s.
 constexpr int kStride = 4;
 constexpr double kToleranceTexels = 2.0;  // the criterion
 

@@ -42,7 +42,7 @@ HWY_INLINE void Store(VF value, size_t first, std::vector<T>& out, Put put) {
 }
 
 kn::ExactSearchSettings Settings(const ExactSearchConfig& c) {
-  return {c.scale, c.step_cap, c.fallback_layers, c.refine_steps};
+  return {c.scale, c.step_cap, c.fallback_layers, c.refine_steps, c.start_level};
 }
 
 std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchConfig& config,

@@ -19,6 +19,7 @@ struct ExactSearchConfig {
   int step_cap = 128;
   int fallback_layers = 32;
   int refine_steps = 6;
+  int start_level = 2;  // height_field_traversal-inl.h's kExactStartLevel
 };
 
 struct ExactSearchHit {
