@@ -208,27 +208,36 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
     const VF disc = hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b));
     const MF at_entry = hn::Ge(c, zero);
     const MF at_exit = hn::Ge(value(dt), zero);
-    // A concave F (a < 0) may rise above 0 and fall back inside the cell. Its peak -b / 2a lies in
-    // (0, dt) iff 0 < b < -2a dt, and F there, c - b^2 / 4a, is >= 0 iff b^2 - 4ac >= 0.
-    const MF at_peak = hn::And(hn::And(hn::Lt(a, zero), hn::Gt(b, zero)),
-                               hn::And(hn::Lt(b, hn::Mul(hn::Set(df, -2.0f), hn::Mul(a, dt))), hn::Ge(disc, zero)));
-    const MF met = hn::And(going, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
+    const MF leaf = hn::RebindMask(df, hn::Eq(level, hn::Zero(di)));
+    VF tau;
+    MF met;
+    if (hn::AllFalse(df, hn::And(leaf, going))) {
+      // Only coarse cells (flat, a = 0, b = dz = +-1): the hit is where z reaches the bound, and
+      // the quadratic's square root and divisions stay off this iteration's dependency chain.
+      met = hn::And(going, hn::Or(at_entry, at_exit));
+      tau = hn::Min(hn::Max(hn::Mul(hn::Neg(c), r.dz), zero), dt);
+    } else {
+      // A concave F (a < 0) may rise above 0 and fall back inside the cell. Its peak -b / 2a lies in
+      // (0, dt) iff 0 < b < -2a dt, and F there, c - b^2 / 4a, is >= 0 iff b^2 - 4ac >= 0.
+      const MF at_peak = hn::And(hn::And(hn::Lt(a, zero), hn::Gt(b, zero)),
+                                 hn::And(hn::Lt(b, hn::Mul(hn::Set(df, -2.0f), hn::Mul(a, dt))), hn::Ge(disc, zero)));
+      met = hn::And(going, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
 
-    // The first root in (0, dt] when F(0) = c < 0 (Numerical Recipes 5.6's cancellation-free
-    // forms): for b > 0 it is 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for
-    // b <= 0 only a convex F (a > 0) comes back up, at (sqrt(disc) - b) / 2a.
-    const VF root_disc = hn::Sqrt(hn::Max(disc, zero));
-    const MF rising = hn::Gt(b, zero);
-    const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
-    const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
-    VF tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
-    // Final refinement: one Newton step on F from the closed-form root, kept inside the cell.
-    const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
-    const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
-    tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
+      // The first root in (0, dt] when F(0) = c < 0 (Numerical Recipes 5.6's cancellation-free
+      // forms): for b > 0 it is 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for
+      // b <= 0 only a convex F (a > 0) comes back up, at (sqrt(disc) - b) / 2a.
+      const VF root_disc = hn::Sqrt(hn::Max(disc, zero));
+      const MF rising = hn::Gt(b, zero);
+      const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
+      const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
+      tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
+      // Final refinement: one Newton step on F from the closed-form root, kept inside the cell.
+      const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
+      const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
+      tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
+    }
     tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
 
-    const MF leaf = hn::RebindMask(df, hn::Eq(level, hn::Zero(di)));
     const MF done = hn::And(met, leaf);
     const MF descend = hn::AndNot(leaf, met);
     const MF advance = hn::AndNot(met, going);
