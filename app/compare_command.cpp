@@ -28,7 +28,7 @@ namespace {
 
 constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr const char* kDefaultTechniques =
-    "texture,normal,parallax,parallax-limited,steep,relief,pom,displacement";
+    "texture,normal,parallax,parallax-limited,steep,relief,relief-exact,pom,displacement";
 constexpr int kTimedFrames = 3;  // after one warm-up frame; the median is reported
 
 std::vector<Technique> ParseTechniqueList(const std::string& list) {
