@@ -64,6 +64,13 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
       ->check(CLI::Range(0.25f, 64.0f));
+  c.add_option("--displacement-normals", o.displacement_normals,
+               "displacement shading normals: normal-map (of the same height field; default)|surface (of the "
+               "displaced micro-triangles, from the height gradient)");
+  c.add_option("--max-micro-triangles", o.max_micro_triangles,
+               "displacement: refuse a draw that would dice more micro-triangles than this")
+      ->check(CLI::Range(size_t{1}, size_t{1} << 40))
+      ->capture_default_str();
 }
 
 Scene BuildScene(const SceneOptions& o) {
@@ -152,6 +159,11 @@ Scene BuildScene(const SceneOptions& o) {
                                               {"soft", ShadowMode::kSoft}});
     }
     if (o.shadow_softness) p.shadow_softness = *o.shadow_softness;
+    if (o.displacement_normals) {
+      object.displacement.normals = PickByName<DisplacementNormals>(
+          "--displacement-normals", *o.displacement_normals,
+          {{"normal-map", DisplacementNormals::kNormalMap}, {"surface", DisplacementNormals::kSurface}});
+    }
     p.discard_outside_uv = p.discard_outside_uv || o.discard_outside_uv;
     p.write_depth = p.write_depth || o.depth_out;
   }
@@ -170,6 +182,7 @@ RenderSettings ChosenSettings(const SceneOptions& o, const Scene& scene) {
   settings.technique = ChosenTechnique(o, scene);
   settings.output = ChosenOutput(o);
   settings.dice_rate = o.dice_rate;
+  settings.max_micro_triangles = o.max_micro_triangles;
   settings.shadows = o.shadows == "on";
   settings.shadow_map_size = o.shadow_map_size;
   settings.shadow_filter = o.shadow_filter;

@@ -24,6 +24,8 @@ struct SceneOptions {
   std::string aov = "color";
   std::optional<std::string> mesh, albedo, normal_map, height_map;
   std::optional<std::string> normal_space, normal_format, height_convention, self_shadow, lighting_space;
+  std::optional<std::string> displacement_normals;
+  size_t max_micro_triangles = kDefaultMaxMicroTriangles;
   bool normal_green_down = false;
   std::optional<float> height_scale, height_bias, shadow_softness, dice_rate;
   std::optional<int> min_layers, max_layers, refine_steps;

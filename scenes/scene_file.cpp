@@ -528,7 +528,7 @@ glm::mat4 ReadTransform(const Node& node) {
 }
 
 DisplacementSettings ReadDisplacement(const Node& node) {
-  node.ExpectObject({"dice_rate", "uniform_level", "max_level", "height_lod"});
+  node.ExpectObject({"dice_rate", "uniform_level", "max_level", "height_lod", "normals"});
   DisplacementSettings d;
   ReadIf(node, "dice_rate", d.dice_rate, [](const Node& n) { return n.Number(0.25f, 64.0f); });
   if (const auto level = node.Find("uniform_level")) {
@@ -539,6 +539,10 @@ DisplacementSettings ReadDisplacement(const Node& node) {
   }
   ReadIf(node, "max_level", d.max_level, [](const Node& n) { return n.Integer(1, 64); });
   ReadIf(node, "height_lod", d.height_lod, [](const Node& n) { return n.Number(0.0f, 16.0f); });
+  ReadIf(node, "normals", d.normals, [](const Node& n) {
+    return n.Choice<DisplacementNormals>("a displacement normal source", {{"normal-map", DisplacementNormals::kNormalMap},
+                                                                          {"surface", DisplacementNormals::kSurface}});
+  });
   return d;
 }
 

@@ -18,6 +18,7 @@ struct SceneRenderer::ObjectDraw {
   SurfaceParams params;
   Technique technique;
   DrawCommand command;
+  float height_slope = -1.0f;  // displacement with a fixed height mip: HeightSlopeBound, for back-face culling
 };
 
 namespace {
@@ -73,7 +74,12 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     if (draw->technique == Technique::kTexture && scene.linear_output) {
       draw->params.light.diffuse_only_no_ambient = true;  // bench-spec T
     }
-    draw->command.shade = SurfaceShader(draw->technique, draw->params.write_depth);
+    draw->command.shade = draw->technique == Technique::kDisplacement
+                              ? DisplacementShader(object.displacement.normals)
+                              : SurfaceShader(draw->technique, draw->params.write_depth);
+    if (draw->technique == Technique::kDisplacement && object.displacement.height_lod >= 0.0f && !settings.dice_rate) {
+      draw->height_slope = HeightSlopeBound(*object.material.height);  // once: O(texels)
+    }
     draw->command.params = &draw->params;
     objects_.push_back(std::move(draw));
   }
@@ -104,7 +110,8 @@ glm::mat4 SceneRenderer::ViewProjection(int frame) const {
 }
 
 std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm::mat4& view_projection, int width,
-                                                             int height, float dice_scale) const {
+                                                             int height, float dice_scale,
+                                                             bool cull_back_faces) const {
   const ObjectDraw& draw = *objects_[i];
   const SceneObject& object = scene_.objects[i];
   if (draw.technique == Technique::kDisplacement) {
@@ -115,6 +122,9 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
       displacement.height_lod = -1.0f;
     }
     displacement.convention = draw.params.height_convention;
+    displacement.max_micro_triangles = settings_.max_micro_triangles;
+    displacement.cull_back_faces = cull_back_faces;
+    displacement.height_slope = draw.height_slope;
     const bool quads = displacement.uniform && !object.quad_patches.empty();
     return std::make_unique<DisplacedSurfaceSource>(
         draw.vertices, quads ? std::span<const uint32_t>() : std::span<const uint32_t>(object.mesh->indices),
@@ -156,7 +166,7 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
   std::vector<DrawCommand> commands;
   for (size_t i = 0; i < objects_.size(); ++i) {
     // Shadows need less detail than the image: micro-edges of 2 shadow texels at least.
-    geometry.push_back(MakeGeometry(i, shadow_view_.light_view_projection, size, size, kShadowDiceScale));
+    geometry.push_back(MakeGeometry(i, shadow_view_.light_view_projection, size, size, kShadowDiceScale, false));
     DrawCommand command{geometry.back().get(), DepthOnlyShader(), nullptr, {}};
     command.state.cull = CullMode::kNone;  // thin and open meshes must cast shadows too
     command.state.color_write = false;
@@ -182,7 +192,7 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.params.eye = EyeAt(frame);
     draw.params.view_projection = view_projection;
     draw.params.shadow_map = settings_.shadows ? shadow_view_ : ShadowMapView{};
-    draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f);
+    draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, draw.command.state.cull == CullMode::kBack);
     draw.command.geometry = draw.geometry.get();
     commands.push_back(draw.command);
   }

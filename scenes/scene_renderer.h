@@ -12,6 +12,7 @@
 #include "rasterizer/renderer.h"
 #include "rasterizer/vertex_stage.h"
 #include "scenes/scene.h"
+#include "techniques/displacement_stage.h"
 #include "techniques/shadow_map.h"
 #include "techniques/surface_geometry.h"
 #include "techniques/texture_view.h"
@@ -24,6 +25,7 @@ struct RenderSettings {
   int width = 0;   // 0: the scene's
   int height = 0;
   std::optional<float> dice_rate;  // displacement: target micro-edge in pixels (adaptive dicing)
+  size_t max_micro_triangles = kDefaultMaxMicroTriangles;  // displacement: cap per draw
   bool shadows = false;            // shadow map from the directional light
   int shadow_map_size = 1024;
   int shadow_filter = 1;           // PCF radius: (2r + 1)^2 taps
@@ -48,9 +50,10 @@ class SceneRenderer {
  private:
   struct ObjectDraw;
   const TextureView& Packed(const std::shared_ptr<const Texture>& texture, PackedTexture::Layout layout);
-  // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry).
+  // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry); `cull_back_faces`: the
+  // draw culls back faces, so the displacement stage may skip patches that face away.
   std::unique_ptr<GeometrySource> MakeGeometry(size_t object, const glm::mat4& view_projection, int width,
-                                               int height, float dice_scale) const;
+                                               int height, float dice_scale, bool cull_back_faces) const;
   void RenderShadowMap(Renderer& renderer);
 
   const Scene& scene_;

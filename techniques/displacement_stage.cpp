@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 #include "techniques/patch_tessellation.h"
 
@@ -56,6 +58,40 @@ bool PositionLess(const glm::vec3& a, const glm::vec3& b) {
 
 }  // namespace
 
+float HeightSlopeBound(const Texture& height) {
+  float bound = 0.0f;
+  for (const TextureLevel& level : height.levels) {
+    const bool repeat = height.wrap == WrapMode::kRepeat;  // clamp and mirror add no step at the border
+    int max_dx = 0, max_dy = 0;
+    auto red = [&](int x, int y) { return static_cast<int>(level.texels[static_cast<size_t>(y) * level.width + x] & 0xFFu); };
+    for (int y = 0; y < level.height; ++y) {
+      for (int x = 0; x < level.width; ++x) {
+        if (x + 1 < level.width || (repeat && level.width > 1)) max_dx = std::max(max_dx, std::abs(red((x + 1) % level.width, y) - red(x, y)));
+        if (y + 1 < level.height || (repeat && level.height > 1)) max_dy = std::max(max_dy, std::abs(red(x, (y + 1) % level.height) - red(x, y)));
+      }
+    }
+    const float sx = max_dx / 255.0f * level.width, sy = max_dy / 255.0f * level.height;
+    bound = std::max(bound, std::sqrt(sx * sx + sy * sy));
+  }
+  return bound;
+}
+
+size_t PatternTriangleCount(const std::array<int, 3>& outer, int inner) {
+  // Mirrors TessellateTriangle: stitching polylines of na and nb segments makes na + nb triangles.
+  const bool all_outer_one = outer[0] == 1 && outer[1] == 1 && outer[2] == 1;
+  const int n = std::max(inner, all_outer_one ? 1 : 2);
+  if (n == 1) return 1;
+  size_t count = 0;
+  size_t previous = static_cast<size_t>(outer[0]) + outer[1] + outer[2];
+  for (int k = 1;; ++k) {
+    const int segments = n - 2 * k;
+    if (segments < 0) return count + 1;            // odd n: the last ring is one triangle
+    if (segments == 0) return count + previous;    // even n: a fan to the centre
+    count += previous + 3 * static_cast<size_t>(segments);
+    previous = 3 * static_cast<size_t>(segments);
+  }
+}
+
 DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, std::span<const uint32_t> triangles,
                                                std::span<const uint32_t> quads, const Texture& height,
                                                const DisplacementSettings& settings,
@@ -83,11 +119,116 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
   const int level = settings.uniform ? settings.uniform_level : settings.max_level;
   const size_t per_patch = static_cast<size_t>(level) * level * 3 / 2 + 1;
   patches_per_chunk_ = std::max<size_t>(1, kMicroTrianglesPerChunk / (settings.uniform ? per_patch : 64));
+  // The centre of projection E solves A E + b = 0 for the rows x, y, w of the view-projection
+  // [A | b]. Then a triangle's clip-space orientation det[A(q0 - E), A(q1 - E), A(q2 - E)] is
+  // -det(A) m . (E - q0), m its normal: for det(A) < 0 (every glm::perspective * glm::lookAt) the
+  // rasterizer keeps exactly the triangles with m . (E - q0) > 0. Orthographic (det A = 0) and
+  // mirrored views get no back-face culling here.
+  const glm::mat3 a(glm::vec3(view_projection[0][0], view_projection[0][1], view_projection[0][3]),
+                    glm::vec3(view_projection[1][0], view_projection[1][1], view_projection[1][3]),
+                    glm::vec3(view_projection[2][0], view_projection[2][1], view_projection[2][3]));
+  const glm::vec3 b(view_projection[3][0], view_projection[3][1], view_projection[3][3]);
+  const float det = glm::determinant(a);
+  if (det < 0.0f && std::isfinite(det)) {
+    eye_ = -(glm::inverse(a) * b);
+    eye_known_ = std::isfinite(eye_.x) && std::isfinite(eye_.y) && std::isfinite(eye_.z);
+  }
+  if (settings_.cull_back_faces && settings_.height_lod >= 0.0f && settings_.height_slope < 0.0f) {
+    settings_.height_slope = HeightSlopeBound(height);
+  }
+  if (settings_.normals == DisplacementNormals::kSurface) ComputeUvGradients();
+}
+
+void DisplacedSurfaceSource::ComputeUvGradients() {
+  // Per triangle, grad u and grad v are the in-plane vectors g with g . e1 = du1, g . e2 = du2:
+  // g = a e1 + b e2 with the Gram matrix [e1.e1 e1.e2; e1.e2 e2.e2] (a, b) = (du1, du2). Per vertex,
+  // the area-weighted mean over its triangles, projected into its tangent plane.
+  const size_t count = vertices_.positions.size();
+  grad_u_.assign(count, glm::vec3(0.0f));
+  grad_v_.assign(count, glm::vec3(0.0f));
+  std::vector<float> weight(count, 0.0f);
+  auto add = [&](uint32_t i0, uint32_t i1, uint32_t i2) {
+    const glm::vec3 e1 = vertices_.positions[i1] - vertices_.positions[i0];
+    const glm::vec3 e2 = vertices_.positions[i2] - vertices_.positions[i0];
+    const glm::vec2 d1 = UvOf(i1) - UvOf(i0), d2 = UvOf(i2) - UvOf(i0);
+    const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const float det = g11 * g22 - g12 * g12;
+    if (!(det > 1e-12f * g11 * g22) || !std::isfinite(det)) return;  // degenerate: contributes nothing
+    const float area = 0.5f * std::sqrt(det);
+    auto gradient = [&](float x1, float x2) {
+      const float a = (g22 * x1 - g12 * x2) / det, b = (g11 * x2 - g12 * x1) / det;
+      return a * e1 + b * e2;
+    };
+    const glm::vec3 gu = gradient(d1.x, d2.x), gv = gradient(d1.y, d2.y);
+    for (uint32_t i : {i0, i1, i2}) grad_u_[i] += area * gu, grad_v_[i] += area * gv, weight[i] += area;
+  };
+  for (size_t t = 0; t + 2 < triangles_.size(); t += 3) add(triangles_[t], triangles_[t + 1], triangles_[t + 2]);
+  for (size_t q = 0; q + 3 < quads_.size(); q += 4) {
+    add(quads_[q], quads_[q + 1], quads_[q + 2]);
+    add(quads_[q], quads_[q + 2], quads_[q + 3]);
+  }
+  for (size_t i = 0; i < count; ++i) {
+    if (weight[i] <= 0.0f) continue;
+    const float* v = vertices_.varyings.data() + i * kSurfaceVaryingCount;
+    glm::vec3 n(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
+    const float len = glm::length(n);
+    n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    grad_u_[i] /= weight[i], grad_v_[i] /= weight[i];
+    grad_u_[i] -= n * glm::dot(n, grad_u_[i]);
+    grad_v_[i] -= n * glm::dot(n, grad_v_[i]);
+  }
+}
+
+void DisplacedSurfaceSource::Prepare() {
+  const size_t triangle_patches = triangles_.size() / 3;
+  plans_.resize(PatchCount());
+  micro_triangles_ = frustum_culled_ = back_face_culled_ = 0;
+  for (size_t patch = 0; patch < plans_.size(); ++patch) {
+    const PatchPlan plan = patch < triangle_patches ? PlanTriangle(patch) : PlanQuad(patch - triangle_patches);
+    plans_[patch] = plan;
+    if (plan.culled) continue;
+    micro_triangles_ += patch < triangle_patches
+                            ? PatternTriangleCount({plan.outer[0], plan.outer[1], plan.outer[2]}, plan.inner)
+                            : 2 * static_cast<size_t>(plan.inner) * plan.inner;
+    // Stop counting at the cap: a request a million times too fine fails as fast as one just above.
+    if (micro_triangles_ > settings_.max_micro_triangles) {
+      throw std::runtime_error("displacement: this view dices into more than " +
+                               std::to_string(settings_.max_micro_triangles) +
+                               " micro-triangles in one draw (the cap, --max-micro-triangles); use a coarser "
+                               "--dice-rate or a smaller image");
+    }
+  }
+}
+
+DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t patch) {
+  const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1], triangles_[3 * patch + 2]};
+  const std::array<int, 3> outer = {EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[0])};
+  const int inner = std::max({outer[0], outer[1], outer[2]});
+  PatchPlan plan{{static_cast<uint8_t>(outer[0]), static_cast<uint8_t>(outer[1]), static_cast<uint8_t>(outer[2])},
+                 static_cast<uint8_t>(inner), false};
+  if (CulledByFrustum(c)) {
+    ++frustum_culled_;
+    plan.culled = true;
+  } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
+    ++back_face_culled_;
+    plan.culled = true;
+  }
+  return plan;
+}
+
+DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch) {
+  const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
+  const int level = std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
+  PatchPlan plan{{static_cast<uint8_t>(level), 0, 0}, static_cast<uint8_t>(level), false};
+  if (CulledByFrustum(c)) {
+    ++frustum_culled_;
+    plan.culled = true;
+  }
+  return plan;
 }
 
 size_t DisplacedSurfaceSource::ChunkCount() const {
-  const size_t patches = triangles_.size() / 3 + quads_.size() / 4;
-  return (patches + patches_per_chunk_ - 1) / patches_per_chunk_;
+  return (PatchCount() + patches_per_chunk_ - 1) / patches_per_chunk_;
 }
 
 float DisplacedSurfaceSource::HeightAt(glm::vec2 uv, float lod) const {
@@ -142,60 +283,230 @@ bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) 
   return outside_all != 0;
 }
 
-void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
-  const size_t triangle_patches = triangles_.size() / 3;
-  const size_t total = triangle_patches + quads_.size() / 4;
-  const size_t end = std::min(total, (chunk + 1) * patches_per_chunk_);
-  for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
-    if (patch < triangle_patches) {
-      EmitTriangle(patch, sink);
-    } else {
-      EmitQuad(patch - triangle_patches, sink);
-    }
-  }
-}
-
 namespace {
 
-// Interpolated varyings of a micro-vertex, then displaced: position += n (h scale + bias).
+// Interpolated varyings of a micro-vertex (and, for surface normals, of the uv gradients), then
+// displaced: position += n (h scale + bias).
 struct MicroVertexBuilder {
   const SurfaceVertices& vertices;
   const glm::mat4& view_projection;
+  const std::vector<glm::vec3>& grad_u;  // empty: no surface normals
+  const std::vector<glm::vec3>& grad_v;
 
   const float* Varyings(uint32_t index) const {
     return vertices.varyings.data() + static_cast<size_t>(index) * kSurfaceVaryingCount;
   }
+  // The same weights, in the same order, for varyings and gradients: shared points get equal bits.
   template <int kCount>
-  void Blend(const uint32_t (&corners)[kCount], const float (&weights)[kCount], ClipVertex& out) const {
+  void Blend(const uint32_t (&corners)[kCount], const float (&weights)[kCount], ClipVertex& out, glm::vec3& gu,
+             glm::vec3& gv) const {
     for (int k = 0; k < kSurfaceVaryingCount; ++k) {
       float sum = 0.0f;
       for (int c = 0; c < kCount; ++c) sum += Varyings(corners[c])[k] * weights[c];
       out.varyings[k] = sum;
     }
+    if (grad_u.empty()) return;
+    gu = gv = glm::vec3(0.0f);
+    for (int c = 0; c < kCount; ++c) gu += grad_u[corners[c]] * weights[c], gv += grad_v[corners[c]] * weights[c];
+  }
+  static glm::vec3 UnitNormal(const ClipVertex& v) {
+    const glm::vec3 n(v.varyings[kVaryingNormal], v.varyings[kVaryingNormal + 1], v.varyings[kVaryingNormal + 2]);
+    const float len = glm::length(n);
+    return len > 0.0f ? n / len : glm::vec3(0.0f);
   }
   void Displace(float offset, ClipVertex& v) const {
-    glm::vec3 n(v.varyings[kVaryingNormal], v.varyings[kVaryingNormal + 1], v.varyings[kVaryingNormal + 2]);
-    const float len = glm::length(n);
-    n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    const glm::vec3 n = UnitNormal(v);
     glm::vec3 p(v.varyings[kVaryingPosition], v.varyings[kVaryingPosition + 1], v.varyings[kVaryingPosition + 2]);
     p += n * offset;
     v.varyings[kVaryingPosition] = p.x, v.varyings[kVaryingPosition + 1] = p.y, v.varyings[kVaryingPosition + 2] = p.z;
     v.clip = view_projection * glm::vec4(p, 1.0f);
   }
+  static void SetNormal(const glm::vec3& n, ClipVertex& v) {
+    v.varyings[kVaryingNormal] = n.x, v.varyings[kVaryingNormal + 1] = n.y, v.varyings[kVaryingNormal + 2] = n.z;
+  }
 };
 
 thread_local PatchTessellation tls_pattern;
 thread_local std::vector<ClipVertex> tls_vertices;
+thread_local std::vector<uint32_t> tls_triangles;
+
+// Shape factor of a tessellation pattern laid on the equilateral reference triangle: the largest,
+// over its micro-triangles, of 2 / sin(theta), theta the micro-triangle's angle whose sine is
+// largest. It bounds the gradient of a linear interpolant of an L-Lipschitz function: with edges
+// e1, e2 from that vertex and their dual basis e1*, e2* (|ei*| = 1 / (|ei| sin theta)),
+// g = (f1 - f0) e1* + (f2 - f0) e2*, so |g| <= L (|e1||e1*| + |e2||e2*|) = 2 L / sin(theta).
+// Cached per thread by levels (uniform dicing uses one pattern).
+float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
+  thread_local std::unordered_map<uint32_t, float> cache;
+  const uint32_t key = static_cast<uint32_t>(outer[0]) | outer[1] << 8 | outer[2] << 16 | static_cast<uint32_t>(inner) << 24;
+  if (const auto found = cache.find(key); found != cache.end()) return found->second;
+  thread_local PatchTessellation pattern;
+  TessellateTriangle(outer, inner, pattern);
+  const glm::vec2 r1(1.0f, 0.0f), r2(0.5f, 0.8660254f);  // reference corner 0 at the origin
+  auto at = [&](uint32_t i) { return pattern.points[i].barycentric.y * r1 + pattern.points[i].barycentric.z * r2; };
+  float factor = 0.0f;
+  for (size_t t = 0; t < pattern.triangles.size(); t += 3) {
+    const glm::vec2 p[3] = {at(pattern.triangles[t]), at(pattern.triangles[t + 1]), at(pattern.triangles[t + 2])};
+    float best_sin = 0.0f;
+    for (int v = 0; v < 3; ++v) {
+      const glm::vec2 e1 = p[(v + 1) % 3] - p[v], e2 = p[(v + 2) % 3] - p[v];
+      best_sin = std::max(best_sin, std::fabs(e1.x * e2.y - e1.y * e2.x) / (glm::length(e1) * glm::length(e2)));
+    }
+    factor = std::max(factor, 2.0f / best_sin);
+  }
+  cache.emplace(key, factor);
+  return factor;
+}
+
+// Condition number of the in-plane affine map from the equilateral reference triangle (unit sides)
+// to triangle p0 p1 p2 (the ratio of its singular values); infinite when degenerate.
+float ReferenceMapCondition(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+  const glm::vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const float l1 = glm::length(e1);
+  if (!(l1 > 0.0f)) return INFINITY;
+  const glm::vec3 x = e1 / l1;
+  const glm::vec3 y = glm::normalize(glm::cross(glm::cross(e1, e2), e1));
+  // Columns: images of the reference edges (1, 0) and (1/2, sqrt 3 / 2); M = W R^-1.
+  const glm::mat2 w(glm::vec2(l1, 0.0f), glm::vec2(glm::dot(e2, x), glm::dot(e2, y)));
+  const glm::mat2 r(glm::vec2(1.0f, 0.0f), glm::vec2(0.5f, 0.8660254f));
+  const glm::mat2 m = w * glm::inverse(r);
+  const float frob2 = glm::dot(m[0], m[0]) + glm::dot(m[1], m[1]);
+  const float det = std::fabs(glm::determinant(m));
+  const float root = std::sqrt(std::max(frob2 * frob2 - 4.0f * det * det, 0.0f));
+  const float smax2 = 0.5f * (frob2 + root), smin2 = 0.5f * (frob2 - root);
+  if (!(smin2 > 0.0f) || !std::isfinite(smax2)) return INFINITY;
+  return std::sqrt(smax2 / smin2);
+}
 
 }  // namespace
 
-void DisplacedSurfaceSource::EmitTriangle(size_t patch, Binner& sink) const {
+void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
+  const size_t end = std::min(PatchCount(), (chunk + 1) * patches_per_chunk_);
+  for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
+    if (plans_[patch].culled) continue;
+    DicePatch(patch, tls_vertices, tls_triangles);
+    sink.AddIndexed(tls_vertices, tls_triangles);
+  }
+}
+
+void DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& vertices,
+                                       std::vector<uint32_t>& triangles) const {
+  const size_t triangle_patches = triangles_.size() / 3;
+  if (patch < triangle_patches) {
+    DiceTriangle(patch, vertices, triangles);
+  } else {
+    DiceQuad(patch - triangle_patches, vertices, triangles);
+  }
+}
+
+// Back-face culling before dicing. The rasterizer drops a micro-triangle iff the eye E is behind
+// its plane, m . (E - q) <= 0 (normal m, q any point of it; the constructor derives E and this
+// convention from the view-projection). Skipping the patch is sound iff that holds for every
+// micro-triangle it would produce. Micro-vertices are q = s + o nu: s on the flat patch, nu the
+// unit interpolated normal, o = h scale + bias the offset. With n the face normal:
+//  * o is L-Lipschitz over the patch plane, L = |scale| S |J| (S = HeightSlopeBound, J the uv
+//    Jacobian): only with one fixed height mip — adaptive dicing samples neighbouring points on
+//    different mips, whose difference no slope bounds, so it gets no back-face culling.
+//  * nu stays within mu (chord) of n and is K-Lipschitz, K <= (|nu1 - nu0| / a1 + |nu2 - nu0| / a2)
+//    / min(nu_i . n) (a_i the altitudes, normalising divides by at least min(nu_i . n)).
+//  * A micro-edge from s_a to s_b is e + do n + w with e = s_b - s_a, |do| <= L|e|, and
+//    w = do (nu_b - n) + o_a (nu_b - nu_a), |w| <= W|e|, W = L mu + D K (D = max |o|).
+//  * Without w, the micro-triangle is a graph over the patch plane: its normal is 2A (n - g), A its
+//    flat area (> 0: the pattern keeps the patch's orientation) and |g| <= F L the interpolant's
+//    gradient, F = PatternShapeFactor * ReferenceMapCondition. w adds at most
+//    2A R = 2A (F / 2)(2 W sqrt(1 + L^2) + W^2) to the normal. So when R < 1 the micro-normals lie
+//    in the cone about n of half-angle tau, tan(tau) = (F L + R) / (1 - R).
+//  * Every micro-vertex lies in the hull of p_i +- nu_i D / sqrt(min nu_i . nu_j) (CulledByFrustum).
+//    If E - v makes an angle >= 90 + tau + margin with n for each hull vertex v — a convex cone
+//    condition, so it then holds for every point of the hull — each micro-normal is more than
+//    90 + margin degrees from every E - q: all micro-triangles face away.
+// The margin keeps nearly edge-on micro-triangles away from the orientation flip that snapping to
+// 1/256 px could cause. The bound is loose on purpose where tightness needs dicing: a height field
+// whose slopes reach 1 (45 degree micro-facets) leaves only patches seen nearly from behind.
+bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const std::array<int, 3>& outer, int inner) {
+  // sin(2 degrees): a 1 px micro-triangle then keeps a projected area of ~0.017 px^2, above the
+  // ~0.007 px^2 its three vertices can move by when snapped to 1/256 px.
+  constexpr float kMarginRadians = 0.035f;
+  if (!eye_known_ || settings_.height_lod < 0.0f) return false;
+  const glm::vec3 p[3] = {vertices_.positions[c[0]], vertices_.positions[c[1]], vertices_.positions[c[2]]};
+  const glm::vec3 cross = glm::cross(p[1] - p[0], p[2] - p[0]);
+  const float area2 = glm::length(cross);
+  if (!(area2 > 0.0f) || !std::isfinite(area2)) return false;
+  const glm::vec3 n = cross / area2;
+  for (const glm::vec3& corner : p) {
+    if (glm::dot(n, eye_ - corner) >= 0.0f) return false;  // the flat patch itself faces the eye somewhere
+  }
+  glm::vec3 nu[3];
+  float mu = 0.0f, min_cos = 1.0f, min_pair = 1.0f;
+  for (int i = 0; i < 3; ++i) {
+    const float* v = vertices_.varyings.data() + static_cast<size_t>(c[i]) * kSurfaceVaryingCount;
+    nu[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
+    const float len = glm::length(nu[i]);
+    if (!(len > 0.0f)) return false;
+    nu[i] /= len;
+    mu = std::max(mu, glm::length(nu[i] - n));
+    min_cos = std::min(min_cos, glm::dot(nu[i], n));
+  }
+  for (int i = 0; i < 3; ++i) min_pair = std::min(min_pair, glm::dot(nu[i], nu[(i + 1) % 3]));
+  if (!(min_cos > 0.0f) || !(min_pair > 1e-4f)) return false;
+  // Barycentric gradients: |grad b1| = |p2 - p0| / 2A, |grad b2| = |p1 - p0| / 2A.
+  const float k = (glm::length(nu[1] - nu[0]) * glm::length(p[2] - p[0]) +
+                   glm::length(nu[2] - nu[0]) * glm::length(p[1] - p[0])) / (area2 * min_cos);
+  // uv Jacobian over the plane: |J| <= sqrt(|grad u|^2 + |grad v|^2), from the Gram matrix.
+  const glm::vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const glm::vec2 d1 = UvOf(c[1]) - UvOf(c[0]), d2 = UvOf(c[2]) - UvOf(c[0]);
+  const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+  const float gram = g11 * g22 - g12 * g12;
+  if (!(gram > 0.0f)) return false;
+  auto gradient = [&](float x1, float x2) {
+    return ((g22 * x1 - g12 * x2) * e1 + (g11 * x2 - g12 * x1) * e2) / gram;
+  };
+  const float jacobian = std::sqrt(glm::dot(gradient(d1.x, d2.x), gradient(d1.x, d2.x)) +
+                                   glm::dot(gradient(d1.y, d2.y), gradient(d1.y, d2.y)));
+  const float l = std::fabs(settings_.scale) * settings_.height_slope * jacobian;
+  const float d = max_displacement_;
+  const float f = PatternShapeFactor(outer, inner) * ReferenceMapCondition(p[0], p[1], p[2]);
+  const float w = l * mu + d * k;
+  const float r = 0.5f * f * (2.0f * w * std::sqrt(1.0f + l * l) + w * w);
+  if (!(r < 1.0f)) return false;
+  const float tau = std::atan((f * l + r) / (1.0f - r));
+  if (!(tau + kMarginRadians < 1.5707963f)) return false;
+  const float sin_limit = std::sin(tau + kMarginRadians);
+  const float reach = d / std::sqrt(min_pair);
+  for (int i = 0; i < 3; ++i) {
+    for (float side : {-reach, reach}) {
+      const glm::vec3 to_eye = eye_ - (p[i] + nu[i] * side);
+      if (!(glm::dot(n, to_eye) <= -sin_limit * glm::length(to_eye))) return false;
+    }
+  }
+  return true;
+}
+
+glm::vec3 DisplacedSurfaceSource::SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u,
+                                                const glm::vec3& grad_v, glm::vec2 uv, float lod) const {
+  // Central differences one texel of the sampled mip apart: the slope the displaced positions have.
+  const int last = static_cast<int>(height_.levels.size()) - 1;
+  const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
+  const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
+  const float h_u = (HeightAt(uv + glm::vec2(du, 0.0f), lod) - HeightAt(uv - glm::vec2(du, 0.0f), lod)) / (2.0f * du);
+  const float h_v = (HeightAt(uv + glm::vec2(0.0f, dv), lod) - HeightAt(uv - glm::vec2(0.0f, dv), lod)) / (2.0f * dv);
+  // P' = P + o N with o = h scale + bias: to first order the displaced surface is the graph of o
+  // over the tangent plane, whose normal is N - grad o, grad o = scale (h_u grad u + h_v grad v).
+  // Dropped: o dN, which only divides the tilt by 1 + o * curvature (under 7% on bench-sphere).
+  const glm::vec3 m = normal - settings_.scale * (h_u * grad_u + h_v * grad_v);
+  const float len = glm::length(m);
+  return len > 0.0f && std::isfinite(len) ? m / len : normal;
+}
+
+void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices,
+                                          std::vector<uint32_t>& triangles) const {
   const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1], triangles_[3 * patch + 2]};
-  if (CulledByFrustum(c)) return;
-  const std::array<int, 3> outer = {EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[0])};
-  const int inner = std::max({outer[0], outer[1], outer[2]});
+  const PatchPlan& plan = plans_[patch];
+  const std::array<int, 3> outer = {plan.outer[0], plan.outer[1], plan.outer[2]};
+  const int inner = plan.inner;
   TessellateTriangle(outer, inner, tls_pattern);
-  const MicroVertexBuilder builder{vertices_, view_projection_};
+  const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
+  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   // Height mip: the bench's fixed level, or the level whose texel matches the micro-edge. Every
   // shared point must be displaced the same from both sides, so the level comes from what the
   // neighbours share: an edge's own uv length and level for its points, level 0 for corners, the
@@ -215,13 +526,15 @@ void DisplacedSurfaceSource::EmitTriangle(size_t patch, Binner& sink) const {
   } else {
     edge_lod[0] = edge_lod[1] = edge_lod[2] = settings_.height_lod;
   }
-  tls_vertices.resize(tls_pattern.points.size());
+  vertices.resize(tls_pattern.points.size());
   for (size_t i = 0; i < tls_pattern.points.size(); ++i) {
     const PatchPoint& p = tls_pattern.points[i];
-    ClipVertex& v = tls_vertices[i];
+    ClipVertex& v = vertices[i];
+    glm::vec3 grad_u(0.0f), grad_v(0.0f);
     if (p.corner >= 0) {
       const float* src = builder.Varyings(c[p.corner]);
       for (int k = 0; k < kSurfaceVaryingCount; ++k) v.varyings[k] = src[k];
+      if (surface_normals) grad_u = grad_u_[c[p.corner]], grad_v = grad_v_[c[p.corner]];
     } else if (p.edge >= 0) {
       // Shared edge: computed from the canonical end, so both neighbours get the same bits.
       uint32_t e0 = c[p.edge], e1 = c[(p.edge + 1) % 3];
@@ -232,18 +545,21 @@ void DisplacedSurfaceSource::EmitTriangle(size_t patch, Binner& sink) const {
       }
       const uint32_t ends[2] = {e0, e1};
       const float weights[2] = {1.0f - t, t};
-      builder.Blend(ends, weights, v);
+      builder.Blend(ends, weights, v, grad_u, grad_v);
     } else {
       const float weights[3] = {p.barycentric.x, p.barycentric.y, p.barycentric.z};
-      builder.Blend(c, weights, v);
+      builder.Blend(c, weights, v, grad_u, grad_v);
     }
     const float lod = p.corner >= 0 ? (fixed_lod ? settings_.height_lod : 0.0f)
                       : p.edge >= 0  ? edge_lod[p.edge]
                                      : interior_lod;
-    const float h = HeightAt({v.varyings[kVaryingUv], v.varyings[kVaryingUv + 1]}, lod);
-    builder.Displace(h * settings_.scale + settings_.bias, v);
+    const glm::vec2 uv(v.varyings[kVaryingUv], v.varyings[kVaryingUv + 1]);
+    builder.Displace(HeightAt(uv, lod) * settings_.scale + settings_.bias, v);
+    if (surface_normals) {
+      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), grad_u, grad_v, uv, lod), v);
+    }
   }
-  sink.AddIndexed(tls_vertices, tls_pattern.triangles);
+  triangles = tls_pattern.triangles;
 }
 
 glm::vec2 DisplacedSurfaceSource::UvOf(uint32_t index) const {
@@ -255,24 +571,29 @@ float DisplacedSurfaceSource::MicroEdgeLod(float uv_step) const {
   return std::log2(std::max(uv_step * static_cast<float>(height_.Width()), 1.0f));
 }
 
-void DisplacedSurfaceSource::EmitQuad(size_t patch, Binner& sink) const {
+void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& vertices,
+                                      std::vector<uint32_t>& triangles) const {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
-  if (CulledByFrustum(c)) return;
-  const int level = settings_.uniform ? settings_.uniform_level : std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
+  const int level = plans_[triangles_.size() / 3 + patch].inner;
   TessellateQuad(level, tls_pattern);
-  const MicroVertexBuilder builder{vertices_, view_projection_};
+  const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
+  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   const float lod = settings_.height_lod >= 0.0f ? settings_.height_lod : 0.0f;
-  tls_vertices.resize(tls_pattern.points.size());
+  vertices.resize(tls_pattern.points.size());
   for (size_t i = 0; i < tls_pattern.points.size(); ++i) {
     const float u = tls_pattern.points[i].barycentric.x, v = tls_pattern.points[i].barycentric.y;
     // bench-spec TES: mix(mix(a0, a1, u), mix(a3, a2, u), v).
     const float weights[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
-    ClipVertex& vertex = tls_vertices[i];
-    builder.Blend(c, weights, vertex);
-    const float h = HeightAt({vertex.varyings[kVaryingUv], vertex.varyings[kVaryingUv + 1]}, lod);
-    builder.Displace(h * settings_.scale + settings_.bias, vertex);
+    ClipVertex& vertex = vertices[i];
+    glm::vec3 grad_u(0.0f), grad_v(0.0f);
+    builder.Blend(c, weights, vertex, grad_u, grad_v);
+    const glm::vec2 uv(vertex.varyings[kVaryingUv], vertex.varyings[kVaryingUv + 1]);
+    builder.Displace(HeightAt(uv, lod) * settings_.scale + settings_.bias, vertex);
+    if (surface_normals) {
+      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(vertex), grad_u, grad_v, uv, lod), vertex);
+    }
   }
-  sink.AddIndexed(tls_vertices, tls_pattern.triangles);
+  triangles = tls_pattern.triangles;
 }
 
 }  // namespace knurl

@@ -4,20 +4,31 @@
 // displaced along the interpolated normal by height * scale + bias before visibility is resolved.
 // Shared edges are diced identically and their vertices computed in a canonical order, so the
 // displaced mesh is crack-free bit for bit. Patches are diced chunk by chunk, straight into the
-// binner: memory stays bounded however fine the dicing.
+// binner: memory stays bounded however fine the dicing. Before any dicing, Prepare() plans every
+// patch (frustum and back-face culling with conservative bounds, edge levels) and refuses a draw
+// whose micro-triangle count exceeds the cap, so a too-fine request fails at once instead of
+// running for hours.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
 #include "rasterizer/geometry_source.h"
 #include "techniques/surface_geometry.h"
 #include "techniques/surface_params.h"
+#include "techniques/technique.h"
 #include "techniques/texture.h"
 
 namespace knurl {
+
+// Micro-triangles one displacement draw may produce: 2^26, about 11x bench-sphere's uniform 6.2M,
+// i.e. a few seconds of dicing on two cores at the measured tens of millions per second. Binned
+// memory stays bounded anyway (chunks are drained in waves); the cap bounds the time.
+constexpr size_t kDefaultMaxMicroTriangles = size_t{1} << 26;
 
 struct DisplacementSettings {
   bool uniform = false;       // true: every patch at uniform_level (bench-spec D)
@@ -28,7 +39,22 @@ struct DisplacementSettings {
   float scale = 0.08f;        // world units per unit of height
   float bias = 0.0f;
   HeightConvention convention = HeightConvention::kHeight;
+  DisplacementNormals normals = DisplacementNormals::kNormalMap;  // kSurface: micro-vertex normals
+  size_t max_micro_triangles = kDefaultMaxMicroTriangles;          // Prepare() throws above this
+  // The draw culls back faces (CullMode::kBack): skip triangle patches none of whose micro-triangles
+  // can face the eye. Needs a fixed height_lod (see CulledAsBackFacing) and a perspective view.
+  bool cull_back_faces = false;
+  float height_slope = -1.0f;  // HeightSlopeBound(height), if known; < 0: computed when needed
 };
+
+// Bound on |grad h| of the bilinear (and trilinear) height over uv, in height units per UV unit,
+// over every mip level and across the wrap: sqrt(Sx^2 + Sy^2) with Sx the largest difference of
+// horizontal neighbours times the level's width (a bilinear function's x-derivative is a convex
+// combination of those differences), Sy likewise. O(texels); compute once per texture.
+float HeightSlopeBound(const Texture& height);
+
+// Triangles TessellateTriangle(outer, inner) produces, without tessellating.
+size_t PatternTriangleCount(const std::array<int, 3>& outer, int inner);
 
 class DisplacedSurfaceSource final : public GeometrySource {
  public:
@@ -41,21 +67,46 @@ class DisplacedSurfaceSource final : public GeometrySource {
                          int viewport_width, int viewport_height);
 
   int VaryingCount() const override { return kSurfaceVaryingCount; }
+  // Plans every patch (culling, edge levels) and counts the micro-triangles; throws
+  // std::runtime_error naming the count and the cap when it is above settings.max_micro_triangles.
+  void Prepare() override;
   size_t ChunkCount() const override;
   void EmitChunk(size_t chunk, Binner& sink) const override;
+
+  // The micro-vertices (displaced, projected) and triangles of patch `patch` (triangle patches
+  // first, then quads), whether or not it is culled: what EmitChunk bins for it. Needs Prepare().
+  void DicePatch(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
+  size_t PatchCount() const { return triangles_.size() / 3 + quads_.size() / 4; }
+
+  // After Prepare(): micro-triangles the draw dices, and patches skipped by each cull.
+  size_t MicroTriangleCount() const { return micro_triangles_; }
+  size_t FrustumCulledPatches() const { return frustum_culled_; }
+  size_t BackFaceCulledPatches() const { return back_face_culled_; }
+  bool PatchCulled(size_t patch) const { return plans_[patch].culled; }
 
   // Conservative bound of the displacement (largest |offset| along the normal).
   float MaxDisplacement() const { return max_displacement_; }
 
  private:
-  struct Corner;
-  void EmitTriangle(size_t patch, Binner& sink) const;
-  void EmitQuad(size_t patch, Binner& sink) const;
+  struct PatchPlan {
+    std::array<uint8_t, 3> outer;  // levels of edges 0-1, 1-2, 2-0 (quads: unused)
+    uint8_t inner;                 // inner level (quads: the level)
+    bool culled;
+  };
+  PatchPlan PlanTriangle(size_t patch);
+  PatchPlan PlanQuad(size_t patch);
+  void DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
+  void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
+  bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner);
   int EdgeLevel(uint32_t a, uint32_t b) const;
   float HeightAt(glm::vec2 uv, float lod) const;
+  // Unit normal of the displaced surface at a micro-vertex (DisplacementNormals::kSurface).
+  glm::vec3 SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u, const glm::vec3& grad_v, glm::vec2 uv,
+                          float lod) const;
   glm::vec2 UvOf(uint32_t index) const;
   float MicroEdgeLod(float uv_step) const;  // mip whose texel is one micro-edge long
+  void ComputeUvGradients();
 
   const SurfaceVertices& vertices_;
   std::span<const uint32_t> triangles_, quads_;
@@ -65,6 +116,14 @@ class DisplacedSurfaceSource final : public GeometrySource {
   glm::vec2 viewport_;
   float max_displacement_;
   size_t patches_per_chunk_;
+  // Back-face culling: the eye (the view-projection's centre of projection), usable only for a
+  // perspective view with the orientation of glm::perspective * glm::lookAt.
+  bool eye_known_ = false;
+  glm::vec3 eye_{0.0f};
+  // DisplacementNormals::kSurface: per vertex, the surface gradients of u and v (world units^-1).
+  std::vector<glm::vec3> grad_u_, grad_v_;
+  std::vector<PatchPlan> plans_;
+  size_t micro_triangles_ = 0, frustum_culled_ = 0, back_face_culled_ = 0;
 };
 
 }  // namespace knurl

@@ -105,6 +105,10 @@ struct SurfaceFunctor {
       if constexpr (kTechnique == Technique::kBump) {
         n.tangent = BumpNormal(uv);
         n.world = FromTangent(frame, n.tangent);
+      } else if constexpr (kTechnique == Technique::kDisplacement) {
+        // Micro-triangles carry the displaced surface's normal (displacement_stage.h): no map.
+        n.world = frame.n;
+        n.tangent = Vec3{hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
       } else {
         n = MappedNormal(frame, uv, position, u, v);
       }

@@ -1,5 +1,6 @@
 // Tile shaders for the techniques that do not search the height field — 'texture', 'normal',
-// 'bump', 'parallax' (Kaneko 2001) and 'parallax-limited' (Welsh 2004) — each its own
+// 'bump', 'parallax' (Kaneko 2001), 'parallax-limited' (Welsh 2004) and 'displacement' with
+// surface normals (DisplacementNormals::kSurface; with the normal map it is 'normal') — each its own
 // instantiation of the functor in surface_functor-inl.h, compiled for every SIMD target.
 #include "rasterizer/renderer.h"
 #include "techniques/technique.h"
@@ -21,6 +22,7 @@ TileShadeFn GetSurfaceShader(Technique technique) {
     case Technique::kBump: return &RasterizeTile<SurfaceFunctor<Technique::kBump>>;
     case Technique::kParallax: return &RasterizeTile<SurfaceFunctor<Technique::kParallax>>;
     case Technique::kParallaxLimited: return &RasterizeTile<SurfaceFunctor<Technique::kParallaxLimited>>;
+    case Technique::kDisplacement: return &RasterizeTile<SurfaceFunctor<Technique::kDisplacement>>;
     default: return &RasterizeTile<SurfaceFunctor<Technique::kNormal>>;
   }
 #else

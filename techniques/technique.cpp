@@ -56,4 +56,11 @@ TileShadeFn SurfaceShader(Technique technique, bool writes_depth) {
   return shader;
 }
 
+TileShadeFn DisplacementShader(DisplacementNormals normals) {
+  if (normals == DisplacementNormals::kNormalMap) return SurfaceShader(Technique::kDisplacement);
+  TileShadeFn shader = NonSearchingShader(Technique::kDisplacement);
+  if (!shader) throw std::runtime_error("knurl needs a CPU with SSSE3 or better");
+  return shader;
+}
+
 }  // namespace knurl

@@ -23,6 +23,11 @@ enum class Technique {
   kDisplacement,     // pre-tessellated, displaced geometry shaded with normal mapping
 };
 
+// How displaced micro-triangles are shaded: with the normal map of the same height field (the
+// default; bench-spec D), or with the displaced surface's own normal, which the displacement stage
+// computes per micro-vertex and the rasterizer interpolates.
+enum class DisplacementNormals { kNormalMap, kSurface };
+
 struct TechniqueInfo {
   Technique technique;
   const char* name;         // as on the command line
@@ -37,5 +42,7 @@ const TechniqueInfo& InfoOf(Technique technique);
 // The tile shader for a technique's per-pixel work. `writes_depth`: relief/pom variants that write
 // the depth of the found intersection. Displacement shades its micro-triangles with kNormal.
 TileShadeFn SurfaceShader(Technique technique, bool writes_depth = false);
+// The tile shader of technique displacement for either choice of shading normal.
+TileShadeFn DisplacementShader(DisplacementNormals normals);
 
 }  // namespace knurl

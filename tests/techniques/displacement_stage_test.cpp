@@ -1,8 +1,12 @@
-// The displacement stage: crack-free closed meshes, silhouettes that grow by the displacement,
-// dicing that follows the screen-space rate, bounded binned memory, GL's patch pattern.
+// The displacement stage: crack-free closed meshes, shared edges diced to the same bits from both
+// sides, silhouettes that grow by the displacement, dicing that follows the screen-space rate,
+// bounded binned memory, GL's patch pattern and its triangle count.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -175,6 +179,88 @@ TEST_CASE("micro-triangle count follows the dicing rate and binned memory stays 
   CHECK(ratio2 < 5.0);
   // 16x the micro-triangles, far less than 16x the memory: chunks are binned and drained in waves.
   CHECK(finest.stats.peak_binned_bytes < 4 * coarse.stats.peak_binned_bytes + (size_t{32} << 20));
+}
+
+TEST_CASE("PatternTriangleCount equals the triangles TessellateTriangle makes", "[displacement]") {
+  PatchTessellation t;
+  for (int inner = 1; inner <= 64; inner += 3) {
+    for (const std::array<int, 3> outer : {std::array<int, 3>{1, 1, 1}, {inner, inner, inner}, {1, 64, 7}, {2, 3, 5},
+                                           {64, 64, 64}, {inner, 1, 2}}) {
+      TessellateTriangle(outer, inner, t);
+      INFO("outer " << outer[0] << "," << outer[1] << "," << outer[2] << " inner " << inner);
+      CHECK(PatternTriangleCount(outer, inner) == t.triangles.size() / 3);
+    }
+  }
+}
+
+TEST_CASE("a shared edge diced from its two triangles gives bit-identical displaced vertices",
+          "[displacement]") {
+  // Two triangles sharing edge a-b, with unrounded positions, different corner normals and uvs,
+  // brick heights: the edge's points are displaced along varying normals by varying heights. The
+  // shared edge is taken as each triangle's edge 0, 1 or 2 (both triangles CCW, so it runs a->b in
+  // one and b->a in the other), at several edge levels.
+  const Texture bricks = bench_spec::SpecTextures().height;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> jitter(-0.05f, 0.05f);
+  Mesh mesh;
+  mesh.name = "pair";
+  mesh.positions = {{-0.31f + jitter(rng), -0.27f + jitter(rng), 0.02f}, {0.29f + jitter(rng), 0.33f + jitter(rng), -0.04f},
+                    {-0.41f + jitter(rng), 0.36f + jitter(rng), 0.07f}, {0.38f + jitter(rng), -0.34f + jitter(rng), 0.05f}};
+  mesh.normals = {glm::normalize(glm::vec3(0.1f, -0.2f, 1.0f)), glm::normalize(glm::vec3(-0.15f, 0.1f, 1.0f)),
+                  glm::normalize(glm::vec3(0.2f, 0.25f, 1.0f)), glm::normalize(glm::vec3(-0.1f, -0.3f, 1.0f))};
+  mesh.uvs = {{0.13f, 0.21f}, {0.71f, 0.83f}, {0.09f, 0.88f}, {0.77f, 0.17f}};
+  mesh.tangents.assign(4, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+  const glm::mat4 camera = Camera(2.0f);
+  const SurfaceVertices vertices = BuildSurfaceVertices(mesh, glm::mat4(1.0f));
+  // The level the stage gives edge a-b: its projected length over the dicing rate, clamped to 1..64.
+  auto projected = [&](const glm::vec3& p) {
+    const glm::vec4 c = camera * glm::vec4(p, 1.0f);
+    return glm::vec2(c) / c.w * 0.5f * static_cast<float>(kSize);
+  };
+  const float edge_pixels = glm::length(projected(mesh.positions[0]) - projected(mesh.positions[1]));
+  const uint32_t a = 0, b = 1, c = 2, d = 3;  // triangle (a, b, c) and (b, a, d): both CCW from +z
+  auto rotate = [](std::array<uint32_t, 3> t, int k) {
+    std::rotate(t.begin(), t.begin() + k, t.end());
+    return t;
+  };
+  int cases = 0;
+  for (const float target_level : {1.0f, 2.0f, 5.0f, 16.0f, 37.0f, 64.0f}) {
+    for (const DisplacementNormals normals : {DisplacementNormals::kNormalMap, DisplacementNormals::kSurface}) {
+      for (int k1 = 0; k1 < 3; ++k1) {
+        for (int k2 = 0; k2 < 3; ++k2) {
+          const auto t1 = rotate({a, b, c}, k1), t2 = rotate({b, a, d}, k2);
+          const std::vector<uint32_t> indices = {t1[0], t1[1], t1[2], t2[0], t2[1], t2[2]};
+          DisplacementSettings settings;
+          settings.scale = 0.08f;
+          settings.bias = -0.01f;
+          settings.normals = normals;
+          settings.dice_rate = std::max(0.25f, edge_pixels / (target_level - 0.5f));  // level = target
+          const int level = std::clamp(static_cast<int>(std::ceil(edge_pixels / settings.dice_rate)), 1, 64);
+          DisplacedSurfaceSource source(vertices, indices, {}, bricks, settings, camera, kSize, kSize);
+          source.Prepare();
+          std::vector<ClipVertex> first, second;
+          std::vector<uint32_t> tris;
+          source.DicePatch(0, first, tris);
+          source.DicePatch(1, second, tris);
+          // Exact matches over clip position and every varying (displaced position, normal, ...).
+          auto same = [](const ClipVertex& x, const ClipVertex& y) {
+            return std::memcmp(&x.clip, &y.clip, sizeof x.clip) == 0 &&
+                   std::memcmp(x.varyings.data(), y.varyings.data(), sizeof(float) * kSurfaceVaryingCount) == 0;
+          };
+          int matches = 0;
+          for (const ClipVertex& x : first) {
+            for (const ClipVertex& y : second) matches += same(x, y);
+          }
+          INFO("level " << level << ", shared edge at " << (3 - k1) % 3 << " / " << (3 - k2) % 3
+                        << (normals == DisplacementNormals::kSurface ? ", surface normals" : ""));
+          CHECK(level == static_cast<int>(target_level));
+          CHECK(matches == level + 1);  // the edge's level + 1 points, corners included, and no others
+          ++cases;
+        }
+      }
+    }
+  }
+  CHECK(cases == 6 * 2 * 9);
 }
 
 }  // namespace knurl::test

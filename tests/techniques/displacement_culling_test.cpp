@@ -1,0 +1,189 @@
+// Back-face culling before dicing (DisplacedSurfaceSource::CulledAsBackFacing): a patch is skipped
+// only when the rasterizer would drop every micro-triangle it makes, checked triangle by triangle
+// with the rasterizer's own setup and image by image (with and without the cull, bit for bit), and
+// it skips a measurable share of a gently displaced sphere. Also the micro-triangle cap.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "rasterizer/frame_buffer.h"
+#include "rasterizer/renderer.h"
+#include "rasterizer/triangle_setup.h"
+#include "scenes/shapes.h"
+#include "techniques/displacement_stage.h"
+#include "tests/rasterizer/test_functors.h"
+
+namespace knurl::test {
+namespace {
+
+constexpr int kSize = 192;
+
+// Smooth periodic bumps (slopes about 4 height units per UV unit): gentle enough for the
+// conservative bound to leave room for culling.
+Texture GentleBumps() {
+  TextureLevel level{64, 64, std::vector<uint32_t>(64 * 64)};
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const double h = 0.5 + 0.25 * std::sin(2 * std::numbers::pi * 2 * x / 64.0) +
+                       0.2 * std::cos(2 * std::numbers::pi * 3 * y / 64.0);
+      level.texels[y * 64 + x] = PackRgba8(static_cast<uint32_t>(std::lround(h * 255)), 0, 0, 255);
+    }
+  }
+  return MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "gentle bumps");
+}
+
+glm::mat4 View(glm::vec3 eye, glm::vec3 target, float fov_degrees) {
+  return glm::perspective(glm::radians(fov_degrees), 1.0f, 0.05f, 50.0f) * glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+}
+
+// Varyings 0..3 (world position, normal x) of the visible surface, per pixel.
+std::vector<glm::vec4> RenderPositions(GeometrySource& source) {
+  FrameBuffer frame(kSize, kSize);
+  DrawCommand draw{&source, VaryingsShader(), nullptr, {}};  // CullMode::kBack, as the scenes draw
+  Renderer renderer(2);
+  renderer.RenderFrame(frame, glm::vec4(0.0f), {&draw, 1});
+  std::vector<glm::vec4> out(kSize * kSize);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) out[y * kSize + x] = frame.ColorAt(x, y);
+  }
+  return out;
+}
+
+struct CullCase {
+  const char* name;
+  Mesh mesh;
+  glm::mat4 view_projection;
+  float scale;
+};
+
+// Every patch the cull skips, diced anyway: the rasterizer's setup (the same snapping and
+// orientation test) must reject each of its micro-triangles as back-facing.
+void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height, size_t& culled, size_t& patches) {
+  const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
+  DisplacementSettings settings;
+  settings.scale = c.scale;
+  settings.dice_rate = 2.0f;
+  settings.height_lod = 0.0f;
+  settings.cull_back_faces = true;
+  DisplacedSurfaceSource source(vertices, c.mesh.indices, {}, height, settings, c.view_projection, kSize, kSize);
+  source.Prepare();
+  std::vector<ClipVertex> micro;
+  std::vector<uint32_t> triangles;
+  size_t front_facing = 0, checked = 0;
+  for (size_t patch = 0; patch < source.PatchCount(); ++patch) {
+    if (!source.PatchCulled(patch)) continue;
+    source.DicePatch(patch, micro, triangles);
+    for (size_t t = 0; t < triangles.size(); t += 3) {
+      TriangleSetup setup;
+      const ClipVertex &a = micro[triangles[t]], &b = micro[triangles[t + 1]], &d = micro[triangles[t + 2]];
+      if (a.clip.w <= 0.0f || b.clip.w <= 0.0f || d.clip.w <= 0.0f) continue;  // would be clipped first
+      ++checked;
+      front_facing += SetupTriangle(a, b, d, kSurfaceVaryingCount, {kSize, kSize}, CullMode::kBack, setup);
+    }
+  }
+  INFO(c.name << ": " << front_facing << " front-facing micro-triangles among " << checked << " of culled patches");
+  CHECK(front_facing == 0);
+  culled = source.BackFaceCulledPatches();
+  patches = source.PatchCount();
+}
+
+}  // namespace
+
+TEST_CASE("back-face culling before dicing never drops a micro-triangle the rasterizer would keep",
+          "[displacement][culling]") {
+  const Texture bumps = GentleBumps();
+  // A closed sphere from outside, and an open 8 x 8 sheet seen from below (behind): near the eye
+  // patches face away steeply and are culled, further out the view grazes the sheet and the bumps'
+  // slopes turn towards the eye, so naive culling of back-facing patches would lose pixels there.
+  const CullCase cases[] = {
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f},
+      {"sheet from below", MakeQuad(8.0f, 4.0f, 24), View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), 0.08f},
+  };
+  for (const CullCase& c : cases) {
+    size_t culled = 0, patches = 0;
+    CheckCulledPatchesHaveNoFrontFaces(c, bumps, culled, patches);
+    INFO(c.name << ": " << culled << " of " << patches << " patches culled as back-facing");
+    CHECK(culled > patches / 20);  // measured: sphere 21%, sheet 13%
+  }
+}
+
+TEST_CASE("a displaced sphere and a sheet seen from behind render identically with and without patch culling",
+          "[displacement][culling]") {
+  const Texture bumps = GentleBumps();
+  const CullCase cases[] = {
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f},
+      {"sheet from below", MakeQuad(8.0f, 4.0f, 24), View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), 0.08f},
+  };
+  for (const CullCase& c : cases) {
+    const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
+    DisplacementSettings settings;
+    settings.scale = c.scale;
+    settings.dice_rate = 2.0f;
+    settings.height_lod = 0.0f;
+    DisplacedSurfaceSource all(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    settings.cull_back_faces = true;
+    DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    const std::vector<glm::vec4> reference = RenderPositions(all);
+    const std::vector<glm::vec4> culled = RenderPositions(culling);
+    int covered = 0, differ = 0;
+    for (size_t i = 0; i < reference.size(); ++i) {
+      covered += reference[i] != glm::vec4(0.0f);
+      differ += reference[i] != culled[i];
+    }
+    INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
+                << culling.BackFaceCulledPatches() << " of " << culling.PatchCount() << " patches culled");
+    CHECK(covered > 2000);
+    CHECK(culling.BackFaceCulledPatches() > 0);
+    CHECK(differ == 0);
+  }
+}
+
+TEST_CASE("a steep height field leaves patches seen from behind at a slant uncut", "[displacement][culling]") {
+  // Brick-like steps (slope 255 height units per UV unit at level 0): a micro-facet may face any
+  // way, so only a bound as loose as the truth is sound — nothing may be culled here.
+  TextureLevel level{64, 64, std::vector<uint32_t>(64 * 64)};
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) level.texels[y * 64 + x] = PackRgba8(((x / 8) % 2) ? 255 : 0, 0, 0, 255);
+  }
+  const Texture steps = MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "steps");
+  const Mesh sheet = MakeQuad(8.0f, 4.0f, 24);
+  const SurfaceVertices vertices = BuildSurfaceVertices(sheet, glm::mat4(1.0f));
+  DisplacementSettings settings;
+  settings.scale = 0.08f;
+  settings.height_lod = 0.0f;
+  settings.cull_back_faces = true;
+  DisplacedSurfaceSource source(vertices, sheet.indices, {}, steps, settings,
+                                View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), kSize, kSize);
+  source.Prepare();
+  CHECK(source.BackFaceCulledPatches() == 0);
+  CHECK(source.FrustumCulledPatches() > 0);
+}
+
+TEST_CASE("a draw above the micro-triangle cap fails in Prepare, before any dicing", "[displacement]") {
+  const Mesh sphere = MakeUvSphere(1.0f, 32, 16);
+  const SurfaceVertices vertices = BuildSurfaceVertices(sphere, glm::mat4(1.0f));
+  const Texture bumps = GentleBumps();
+  DisplacementSettings settings;
+  settings.dice_rate = 1.0f;
+  const glm::mat4 view = View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f);
+  DisplacedSurfaceSource measure(vertices, sphere.indices, {}, bumps, settings, view, kSize, kSize);
+  measure.Prepare();
+  const size_t count = measure.MicroTriangleCount();
+  // Prepare's count is what the binner receives.
+  FrameBuffer frame(kSize, kSize);
+  ConstantColorParams white{glm::vec4(1.0f)};
+  DrawCommand draw{&measure, ConstantColorShader(), &white, {}};
+  Renderer renderer(2);
+  CHECK(renderer.RenderFrame(frame, glm::vec4(0.0f), {&draw, 1}).submitted_triangles == count);
+  settings.max_micro_triangles = count;  // exactly at the cap: allowed
+  DisplacedSurfaceSource at_cap(vertices, sphere.indices, {}, bumps, settings, view, kSize, kSize);
+  CHECK_NOTHROW(at_cap.Prepare());
+  settings.max_micro_triangles = count - 1;
+  DisplacedSurfaceSource above(vertices, sphere.indices, {}, bumps, settings, view, kSize, kSize);
+  CHECK_THROWS_WITH(above.Prepare(), Catch::Contains("more than " + std::to_string(count - 1) + " micro-triangles"));
+}
+
+}  // namespace knurl::test
