@@ -402,34 +402,39 @@ void DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& ve
 // Back-face culling before dicing. The rasterizer drops a micro-triangle iff the eye E is behind
 // its plane, m . (E - q) <= 0 (normal m, q any point of it; the constructor derives E and this
 // convention from the view-projection). Skipping the patch is sound iff that holds for every
-// micro-triangle it would produce. Micro-vertices are q = s + o nu: s on the flat patch, nu the
-// unit interpolated normal, o = h scale + bias the offset. With n the face normal:
-//  * o is L-Lipschitz over the patch plane, L = |scale| S |J| (S = HeightSlopeBound, J the uv
-//    Jacobian): only with one fixed height mip — adaptive dicing samples neighbouring points on
-//    different mips, whose difference no slope bounds, so it gets no back-face culling.
-//  * nu stays within mu (chord) of n and is K-Lipschitz, K <= (|nu1 - nu0| / a1 + |nu2 - nu0| / a2)
-//    / min(nu_i . n) (a_i the altitudes, normalising divides by at least min(nu_i . n)).
-//  * A micro-edge from s_a to s_b is e + do n + w with e = s_b - s_a, |do| <= L|e|, and
-//    w = do (nu_b - n) + o_a (nu_b - nu_a), |w| <= W|e|, W = L mu + D K (D = max |o|).
-//  * Without w, the micro-triangle is a graph over the patch plane: its normal is 2A (n - g), A its
-//    flat area (> 0: the pattern keeps the patch's orientation) and |g| <= F L the interpolant's
-//    gradient, F = PatternShapeFactor * ReferenceMapCondition. w adds at most
-//    2A R = 2A (F / 2)(2 W sqrt(1 + L^2) + W^2) to the normal. So when R < 1 the micro-normals lie
-//    in the cone about n of half-angle tau, tan(tau) = (F L + R) / (1 - R).
+// micro-triangle it would produce, so we bound the cone of micro-normals about the face normal n.
+// A micro-vertex is q = s + lambda x: s on the flat patch, x = sum b_i nu_i the blended corner
+// normal (affine in s, x_b - x_a = X e for e = s_b - s_a), lambda = o / |x|, o = h scale + bias.
+//  * o is L-Lipschitz over the plane, L = |scale| S |J| (S = HeightSlopeBound, J the uv Jacobian),
+//    only with one fixed height mip: adaptive dicing samples neighbouring points on different mips,
+//    whose difference no slope bounds, so it gets no back-face culling.
+//  * From a micro-triangle's vertex a, each edge is E = T e + delta + eta n with T = I + lambda_a P X
+//    (P projects on the plane; T is one in-plane linear map for both edges, so it only distorts the
+//    flat micro-triangle, |lambda| <= D / x_min, D = max |o|, x_min = min nu_i . n <= |x|),
+//    delta = (lambda_b - lambda_a) P x_b with |delta| <= Lambda sigma |e| (Lambda = Lip(lambda),
+//    sigma = max |P nu_i|), and eta = lambda_a n.X e + (lambda_b - lambda_a) n.x_b, |eta| <= H |e|.
+//  * Lambda <= L / x_min + D Lip|x| / x_min^2, Lip|x| <= |n^T X| + mu |X| (mu = max |nu_i - n|).
+//  * Without delta the micro-triangle is a graph of heights eta over the distorted flat one T(flat):
+//    its normal is det(T) 2A (n - g), A > 0 the flat area (the pattern keeps the patch's winding),
+//    |g| <= H |T^-1| F (the dual edges of T(flat) are T^-T those of the flat one; F =
+//    PatternShapeFactor * ReferenceMapCondition bounds sum |e_k| |e_k*| = 2 / sin(theta) there). delta adds at most 2A (F / 2) rho,
+//    rho = 2 Lambda sigma (|T| + H) + (Lambda sigma)^2. So with d = det T's lower bound,
+//    tan(tau) = (d |g| + (F / 2) rho) / (d - (F / 2) rho) bounds the micro-normals' angle from n.
 //  * Every micro-vertex lies in the hull of p_i +- nu_i D / sqrt(min nu_i . nu_j) (CulledByFrustum).
 //    If E - v makes an angle >= 90 + tau + margin with n for each hull vertex v — a convex cone
 //    condition, so it then holds for every point of the hull — each micro-normal is more than
 //    90 + margin degrees from every E - q: all micro-triangles face away.
 // The margin keeps nearly edge-on micro-triangles away from the orientation flip that snapping to
-// 1/256 px could cause. The bound is loose on purpose where tightness needs dicing: a height field
-// whose slopes reach 1 (45 degree micro-facets) leaves only patches seen nearly from behind.
+// 1/256 px could cause. The bound is loose where tightness would need dicing: a height field whose
+// slopes reach 1 (45 degree micro-facets) leaves only patches seen nearly from behind.
 bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const std::array<int, 3>& outer, int inner) {
   // sin(2 degrees): a 1 px micro-triangle then keeps a projected area of ~0.017 px^2, above the
   // ~0.007 px^2 its three vertices can move by when snapped to 1/256 px.
   constexpr float kMarginRadians = 0.035f;
   if (!eye_known_ || settings_.height_lod < 0.0f) return false;
   const glm::vec3 p[3] = {vertices_.positions[c[0]], vertices_.positions[c[1]], vertices_.positions[c[2]]};
-  const glm::vec3 cross = glm::cross(p[1] - p[0], p[2] - p[0]);
+  const glm::vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const glm::vec3 cross = glm::cross(e1, e2);
   const float area2 = glm::length(cross);
   if (!(area2 > 0.0f) || !std::isfinite(area2)) return false;
   const glm::vec3 n = cross / area2;
@@ -437,7 +442,7 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
     if (glm::dot(n, eye_ - corner) >= 0.0f) return false;  // the flat patch itself faces the eye somewhere
   }
   glm::vec3 nu[3];
-  float mu = 0.0f, min_cos = 1.0f, min_pair = 1.0f;
+  float mu = 0.0f, sigma = 0.0f, x_min = 1.0f, min_pair = 1.0f;
   for (int i = 0; i < 3; ++i) {
     const float* v = vertices_.varyings.data() + static_cast<size_t>(c[i]) * kSurfaceVaryingCount;
     nu[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
@@ -445,31 +450,41 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
     if (!(len > 0.0f)) return false;
     nu[i] /= len;
     mu = std::max(mu, glm::length(nu[i] - n));
-    min_cos = std::min(min_cos, glm::dot(nu[i], n));
+    sigma = std::max(sigma, glm::length(nu[i] - n * glm::dot(n, nu[i])));
+    x_min = std::min(x_min, glm::dot(nu[i], n));
   }
   for (int i = 0; i < 3; ++i) min_pair = std::min(min_pair, glm::dot(nu[i], nu[(i + 1) % 3]));
-  if (!(min_cos > 0.0f) || !(min_pair > 1e-4f)) return false;
-  // Barycentric gradients: |grad b1| = |p2 - p0| / 2A, |grad b2| = |p1 - p0| / 2A.
-  const float k = (glm::length(nu[1] - nu[0]) * glm::length(p[2] - p[0]) +
-                   glm::length(nu[2] - nu[0]) * glm::length(p[1] - p[0])) / (area2 * min_cos);
-  // uv Jacobian over the plane: |J| <= sqrt(|grad u|^2 + |grad v|^2), from the Gram matrix.
-  const glm::vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-  const glm::vec2 d1 = UvOf(c[1]) - UvOf(c[0]), d2 = UvOf(c[2]) - UvOf(c[0]);
+  if (!(x_min > 0.0f) || !(min_pair > 1e-4f)) return false;
+  // In-plane gradients by the Gram matrix: grad b1, grad b2 (duals of e1, e2), grad u, grad v.
   const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
   const float gram = g11 * g22 - g12 * g12;
   if (!(gram > 0.0f)) return false;
-  auto gradient = [&](float x1, float x2) {
-    return ((g22 * x1 - g12 * x2) * e1 + (g11 * x2 - g12 * x1) * e2) / gram;
-  };
-  const float jacobian = std::sqrt(glm::dot(gradient(d1.x, d2.x), gradient(d1.x, d2.x)) +
-                                   glm::dot(gradient(d1.y, d2.y), gradient(d1.y, d2.y)));
-  const float l = std::fabs(settings_.scale) * settings_.height_slope * jacobian;
+  auto gradient = [&](float x1, float x2) { return ((g22 * x1 - g12 * x2) * e1 + (g11 * x2 - g12 * x1) * e2) / gram; };
+  const glm::vec3 grad_b1 = gradient(1.0f, 0.0f), grad_b2 = gradient(0.0f, 1.0f);
+  const glm::vec2 d1 = UvOf(c[1]) - UvOf(c[0]), d2 = UvOf(c[2]) - UvOf(c[0]);
+  const glm::vec3 grad_u = gradient(d1.x, d2.x), grad_v = gradient(d1.y, d2.y);
+  const float l = std::fabs(settings_.scale) * settings_.height_slope *
+                  std::sqrt(glm::dot(grad_u, grad_u) + glm::dot(grad_v, grad_v));
+  // X = (nu1 - nu0) grad_b1^T + (nu2 - nu0) grad_b2^T; its normal row and (bounds of) its norms.
+  const glm::vec3 dn1 = nu[1] - nu[0], dn2 = nu[2] - nu[0];
+  const float lb1 = glm::length(grad_b1), lb2 = glm::length(grad_b2);
+  const float x_normal_row = glm::length(glm::dot(n, dn1) * grad_b1 + glm::dot(n, dn2) * grad_b2);
+  const float x_norm = glm::length(dn1) * lb1 + glm::length(dn2) * lb2;
+  const float x_plane_norm = glm::length(dn1 - n * glm::dot(n, dn1)) * lb1 + glm::length(dn2 - n * glm::dot(n, dn2)) * lb2;
   const float d = max_displacement_;
+  const float lambda_max = d / x_min;
+  const float lambda_lip = l / x_min + d * (x_normal_row + mu * x_norm) / (x_min * x_min);
+  const float h = lambda_max * x_normal_row + lambda_lip;
+  const float stretch = lambda_max * x_plane_norm;  // |T - I|
+  if (!(stretch < 0.5f)) return false;
+  const float t_norm = 1.0f + stretch, t_inverse_norm = 1.0f / (1.0f - stretch);
+  const float det_min = (1.0f - stretch) * (1.0f - stretch);
   const float f = PatternShapeFactor(outer, inner) * ReferenceMapCondition(p[0], p[1], p[2]);
-  const float w = l * mu + d * k;
-  const float r = 0.5f * f * (2.0f * w * std::sqrt(1.0f + l * l) + w * w);
-  if (!(r < 1.0f)) return false;
-  const float tau = std::atan((f * l + r) / (1.0f - r));
+  const float g = h * t_inverse_norm * f;
+  const float ls = lambda_lip * sigma;
+  const float perturbation = 0.5f * f * (2.0f * ls * (t_norm + h) + ls * ls);
+  if (!(perturbation < det_min)) return false;
+  const float tau = std::atan((det_min * g + perturbation) / (det_min - perturbation));
   if (!(tau + kMarginRadians < 1.5707963f)) return false;
   const float sin_limit = std::sin(tau + kMarginRadians);
   const float reach = d / std::sqrt(min_pair);
@@ -536,12 +551,14 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
       for (int k = 0; k < kSurfaceVaryingCount; ++k) v.varyings[k] = src[k];
       if (surface_normals) grad_u = grad_u_[c[p.corner]], grad_v = grad_v_[c[p.corner]];
     } else if (p.edge >= 0) {
-      // Shared edge: computed from the canonical end, so both neighbours get the same bits.
+      // Shared edge: computed from the canonical end, so both neighbours get the same bits. The
+      // parameter is counted from that end in integers: 1 - i/n rounds differently from (n - i)/n.
       uint32_t e0 = c[p.edge], e1 = c[(p.edge + 1) % 3];
-      float t = p.edge_t;
+      const int segments = outer[p.edge];
+      float t = static_cast<float>(p.edge_step) / static_cast<float>(segments);
       if (PositionLess(vertices_.positions[e1], vertices_.positions[e0])) {
         std::swap(e0, e1);
-        t = 1.0f - t;
+        t = static_cast<float>(segments - p.edge_step) / static_cast<float>(segments);
       }
       const uint32_t ends[2] = {e0, e1};
       const float weights[2] = {1.0f - t, t};

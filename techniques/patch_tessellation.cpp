@@ -26,6 +26,7 @@ uint32_t AppendSide(const std::array<glm::vec3, 3>& corners, int side, int segme
     if (outer) {
       p.edge = static_cast<int8_t>(side);
       p.edge_t = t;
+      p.edge_step = static_cast<int16_t>(i);
       if (i == 0) p.corner = static_cast<int8_t>(side);
     }
     points.push_back(p);

@@ -19,6 +19,7 @@ struct PatchPoint {
   int8_t edge = -1;       // outer edge (0: corners 0-1, 1: 1-2, 2: 2-0) the point lies on, or -1
   int8_t corner = -1;     // the corner it is, or -1
   float edge_t = 0.0f;    // parameter along that edge from its first corner (0) to its second (1)
+  int16_t edge_step = 0;  // edge_t = edge_step / (the edge's segments): lets the other side count from its end
 };
 
 struct PatchTessellation {

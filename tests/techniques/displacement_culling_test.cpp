@@ -4,6 +4,7 @@
 // it skips a measurable share of a gently displaced sphere. Also the micro-triangle cap.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -57,16 +58,26 @@ struct CullCase {
   Mesh mesh;
   glm::mat4 view_projection;
   float scale;
+  int uniform_level;      // 0: adaptive dicing at 2 px
+  double min_culled_share;  // of all patches
+  int min_covered;          // pixels
 };
+
+DisplacementSettings SettingsOf(const CullCase& c) {
+  DisplacementSettings settings;
+  settings.scale = c.scale;
+  settings.dice_rate = 2.0f;
+  settings.uniform = c.uniform_level > 0;
+  settings.uniform_level = std::max(c.uniform_level, 1);
+  settings.height_lod = 0.0f;  // back-face culling needs one fixed height mip
+  return settings;
+}
 
 // Every patch the cull skips, diced anyway: the rasterizer's setup (the same snapping and
 // orientation test) must reject each of its micro-triangles as back-facing.
 void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height, size_t& culled, size_t& patches) {
   const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
-  DisplacementSettings settings;
-  settings.scale = c.scale;
-  settings.dice_rate = 2.0f;
-  settings.height_lod = 0.0f;
+  DisplacementSettings settings = SettingsOf(c);
   settings.cull_back_faces = true;
   DisplacedSurfaceSource source(vertices, c.mesh.indices, {}, height, settings, c.view_projection, kSize, kSize);
   source.Prepare();
@@ -95,18 +106,21 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
 TEST_CASE("back-face culling before dicing never drops a micro-triangle the rasterizer would keep",
           "[displacement][culling]") {
   const Texture bumps = GentleBumps();
-  // A closed sphere from outside, and an open 8 x 8 sheet seen from below (behind): near the eye
-  // patches face away steeply and are culled, further out the view grazes the sheet and the bumps'
-  // slopes turn towards the eye, so naive culling of back-facing patches would lose pixels there.
+  // A closed sphere from outside, and an open 16 x 16 sheet seen from below (behind): right above
+  // the eye patches face away steeply and are culled; further out the view grazes the sheet and
+  // the bumps' slopes turn towards the eye, so culling every patch whose flat triangle faces away
+  // would lose those pixels.
   const CullCase cases[] = {
-      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f},
-      {"sheet from below", MakeQuad(8.0f, 4.0f, 24), View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), 0.08f},
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
+      {"sheet from below", MakeQuad(16.0f, 8.0f, 96), View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
   };
   for (const CullCase& c : cases) {
     size_t culled = 0, patches = 0;
     CheckCulledPatchesHaveNoFrontFaces(c, bumps, culled, patches);
     INFO(c.name << ": " << culled << " of " << patches << " patches culled as back-facing");
-    CHECK(culled > patches / 20);  // measured: sphere 21%, sheet 13%
+    // Measured: sphere 422 of 2304 (18%); sheet 2 of 18432 — only right above the eye does the
+    // bound (about 8 times the true slope there) leave a cone to cull in.
+    CHECK(static_cast<double>(culled) >= c.min_culled_share * static_cast<double>(patches));
   }
 }
 
@@ -114,15 +128,12 @@ TEST_CASE("a displaced sphere and a sheet seen from behind render identically wi
           "[displacement][culling]") {
   const Texture bumps = GentleBumps();
   const CullCase cases[] = {
-      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f},
-      {"sheet from below", MakeQuad(8.0f, 4.0f, 24), View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), 0.08f},
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
+      {"sheet from below", MakeQuad(16.0f, 8.0f, 96), View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
   };
   for (const CullCase& c : cases) {
     const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
-    DisplacementSettings settings;
-    settings.scale = c.scale;
-    settings.dice_rate = 2.0f;
-    settings.height_lod = 0.0f;
+    DisplacementSettings settings = SettingsOf(c);
     DisplacedSurfaceSource all(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
     settings.cull_back_faces = true;
     DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
@@ -135,7 +146,7 @@ TEST_CASE("a displaced sphere and a sheet seen from behind render identically wi
     }
     INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
                 << culling.BackFaceCulledPatches() << " of " << culling.PatchCount() << " patches culled");
-    CHECK(covered > 2000);
+    CHECK(covered > c.min_covered);  // the sheet: every covered pixel is one naive patch culling loses
     CHECK(culling.BackFaceCulledPatches() > 0);
     CHECK(differ == 0);
   }

@@ -85,7 +85,7 @@ TEST_CASE("surface normals and the normal map of the same gentle height field sh
   Scene scene = HeadOnQuad(GentleField());
   const auto surface = RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
   const auto mapped = RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
-  Compare("surface-vs-normal-map", *surface, *mapped, 0.03f, 0.004f);  // measured 0.011, 0.0014
+  Compare("surface-vs-normal-map", *surface, *mapped, 0.015f, 0.002f);  // measured 0.0070, 0.00088
 }
 
 TEST_CASE("on a flat height field both normal sources give the undisplaced shading", "[displacement][normals]") {
@@ -101,7 +101,7 @@ TEST_CASE("on a flat height field both normal sources give the undisplaced shadi
   const auto surface = RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
   const auto mapped = RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
   // Only interpolation over micro-triangles instead of two triangles differs.
-  Compare("flat-surface-vs-undisplaced", *surface, *geometric, 1e-4f, 1e-5f);
+  Compare("flat-surface-vs-undisplaced", *surface, *geometric, 1e-4f, 1e-5f);  // measured 9e-6, 7e-7
   Compare("flat-normal-map-vs-undisplaced", *mapped, *flat_mapped, 1e-4f, 1e-5f);
 }
 
@@ -114,7 +114,7 @@ TEST_CASE("head-on, displacement and relief of the same gentle height field agre
   RenderSettings relief;
   relief.technique = Technique::kRelief;
   const auto searched = RenderScene(scene, relief, kWidth, kHeight);
-  Compare("displacement-vs-relief", *displaced, *searched, 0.03f, 0.003f);  // measured 0.01, 0.001
+  Compare("displacement-vs-relief", *displaced, *searched, 0.002f, 2e-4f);  // measured 1.0e-4, 5.8e-6
 }
 
 }  // namespace knurl::test
