@@ -111,7 +111,7 @@ glm::mat4 SceneRenderer::ViewProjection(int frame) const {
 
 std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm::mat4& view_projection, int width,
                                                              int height, float dice_scale,
-                                                             bool cull_back_faces) const {
+                                                             bool shadow_pass) const {
   const ObjectDraw& draw = *objects_[i];
   const SceneObject& object = scene_.objects[i];
   if (draw.technique == Technique::kDisplacement) {
@@ -123,7 +123,8 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     }
     displacement.convention = draw.params.height_convention;
     displacement.max_micro_triangles = settings_.max_micro_triangles;
-    displacement.cull_back_faces = cull_back_faces;
+    displacement.cull_back_faces = !shadow_pass && draw.command.state.cull == CullMode::kBack;
+    if (shadow_pass) displacement.normals = DisplacementNormals::kNormalMap;  // the map is not read
     displacement.height_slope = draw.height_slope;
     const bool quads = displacement.uniform && !object.quad_patches.empty();
     return std::make_unique<DisplacedSurfaceSource>(
@@ -166,7 +167,7 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
   std::vector<DrawCommand> commands;
   for (size_t i = 0; i < objects_.size(); ++i) {
     // Shadows need less detail than the image: micro-edges of 2 shadow texels at least.
-    geometry.push_back(MakeGeometry(i, shadow_view_.light_view_projection, size, size, kShadowDiceScale, false));
+    geometry.push_back(MakeGeometry(i, shadow_view_.light_view_projection, size, size, kShadowDiceScale, true));
     DrawCommand command{geometry.back().get(), DepthOnlyShader(), nullptr, {}};
     command.state.cull = CullMode::kNone;  // thin and open meshes must cast shadows too
     command.state.color_write = false;
@@ -192,7 +193,7 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.params.eye = EyeAt(frame);
     draw.params.view_projection = view_projection;
     draw.params.shadow_map = settings_.shadows ? shadow_view_ : ShadowMapView{};
-    draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, draw.command.state.cull == CullMode::kBack);
+    draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, false);
     draw.command.geometry = draw.geometry.get();
     commands.push_back(draw.command);
   }

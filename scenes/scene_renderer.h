@@ -50,10 +50,10 @@ class SceneRenderer {
  private:
   struct ObjectDraw;
   const TextureView& Packed(const std::shared_ptr<const Texture>& texture, PackedTexture::Layout layout);
-  // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry); `cull_back_faces`: the
-  // draw culls back faces, so the displacement stage may skip patches that face away.
+  // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry). `shadow_pass`: depth only
+  // and no back-face culling, so no shading normals and no skipping of back-facing patches.
   std::unique_ptr<GeometrySource> MakeGeometry(size_t object, const glm::mat4& view_projection, int width,
-                                               int height, float dice_scale, bool cull_back_faces) const;
+                                               int height, float dice_scale, bool shadow_pass) const;
   void RenderShadowMap(Renderer& renderer);
 
   const Scene& scene_;

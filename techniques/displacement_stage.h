@@ -68,7 +68,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
 
   int VaryingCount() const override { return kSurfaceVaryingCount; }
   // Plans every patch (culling, edge levels) and counts the micro-triangles; throws
-  // std::runtime_error naming the count and the cap when it is above settings.max_micro_triangles.
+  // std::runtime_error naming the cap as soon as the count passes settings.max_micro_triangles.
   void Prepare() override;
   size_t ChunkCount() const override;
   void EmitChunk(size_t chunk, Binner& sink) const override;

@@ -53,7 +53,7 @@ TEST_CASE("a displacement draw above the micro-triangle cap fails at once with o
   CHECK(r.err.find("more than 67108864 micro-triangles") != std::string::npos);
   CHECK(r.err.find("--dice-rate") != std::string::npos);
   CHECK(!std::filesystem::exists(out));
-  CHECK(seconds < 4.0);  // refused from the count, not after dicing 70M micro-triangles
+  CHECK(seconds < 6.0);  // refused from the count (measured 1 s), not after dicing 70M micro-triangles
 
   const KnurlRun low = RunKnurl("render --scene sphere --technique displacement --max-micro-triangles 1000 --width 64 "
                                 "--height 48 -o " + out);

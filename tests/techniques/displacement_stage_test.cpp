@@ -134,6 +134,41 @@ TEST_CASE("displaced closed meshes leave no hole inside their silhouettes", "[di
   }
 }
 
+TEST_CASE("displaced closed meshes cover all a four times finer dicing covers, off its silhouette",
+          "[displacement]") {
+  // The fine reference (0.5 px micro-edges) shows the displaced surface's true outline to within a
+  // pixel; eroded by 2 px it is inside every coarser approximation, so a pixel of it left as
+  // background at 2 px dicing is a hole.
+  const Texture bricks = bench_spec::SpecTextures().height;
+  const Texture stripes = StripeHeight();
+  const std::pair<Mesh, const Texture*> cases[] = {{MakeUvSphere(1.0f, 24, 12, {2, 1}), &stripes},
+                                                   {MakeTorus(0.8f, 0.35f, 48, 24), &bricks}};
+  for (const auto& [mesh, height] : cases) {
+    DisplacementSettings settings;
+    settings.scale = 0.08f;
+    settings.height_lod = 0.0f;  // the same height function at both rates: only the dicing differs
+    settings.dice_rate = 0.5f;
+    const Coverage fine = RenderDisplaced(mesh, *height, settings);
+    settings.dice_rate = 2.0f;
+    const Coverage coarse = RenderDisplaced(mesh, *height, settings);
+    int holes = 0, inside = 0;
+    for (int y = 2; y < kSize - 2; ++y) {
+      for (int x = 2; x < kSize - 2; ++x) {
+        bool interior = true;
+        for (int dy = -2; dy <= 2 && interior; ++dy) {
+          for (int dx = -2; dx <= 2 && interior; ++dx) interior = fine.covered[(y + dy) * kSize + x + dx];
+        }
+        if (!interior) continue;
+        ++inside;
+        holes += !coarse.covered[y * kSize + x];
+      }
+    }
+    INFO(mesh.name << ": " << holes << " holes among " << inside << " interior pixels of the fine reference");
+    CHECK(inside > 5000);
+    CHECK(holes == 0);
+  }
+}
+
 TEST_CASE("the silhouette of a displaced sphere grows by the displacement", "[displacement]") {
   const Mesh sphere = MakeUvSphere(1.0f, 64, 32);
   DisplacementSettings settings;
