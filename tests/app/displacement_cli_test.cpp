@@ -65,7 +65,7 @@ TEST_CASE("a displacement draw above the micro-triangle cap fails at once with o
   CHECK(!std::filesystem::exists(out));
 }
 
-TEST_CASE("--displacement-normals takes surface or normal-map", "[cli][displacement]") {
+TEST_CASE("the flag --displacement-normals takes surface or normal-map", "[cli][displacement]") {
   const std::string out = OutputDir() + "/cli_normals.png";
   const KnurlRun bad = RunKnurl("render --scene sphere --technique displacement --displacement-normals sideways -o " + out);
   INFO("stderr: " << bad.err);
