@@ -88,7 +88,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
       {"name": "ball", "shape": {"type": "sphere", "radius": 0.5, "segments": 12, "rings": 6, "uv_repeat": [2, 1]},
        "transform": {"translate": [1, 0, 0], "rotate": [{"axis": [0, 1, 0], "degrees": 90},
                                                        {"axis": [1, 0, 0], "degrees": 90}], "scale": 2},
-       "material": "stones", "displacement": {"uniform_level": 8, "max_level": 32, "height_lod": 1}},
+       "material": "stones", "displacement": {"uniform_level": 8, "max_level": 32, "height_lod": 1, "normals": "surface"}},
       {"name": "tri", "mesh": "assets/tri.obj", "technique": "texture",
        "material": {"albedo": "assets/grey.png", "height": "assets/grey.png"}, "displacement": {"dice_rate": 2}}
     ],
@@ -150,6 +150,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
   CHECK(ball.displacement.uniform_level == 8);
   CHECK(ball.displacement.max_level == 32);
   CHECK(ball.displacement.height_lod == 1.0f);
+  CHECK(ball.displacement.normals == DisplacementNormals::kSurface);
   CHECK(ball.displacement.scale == 0.05f);  // the material's height scale
 
   const SceneObject& tri = s.objects[1];
@@ -162,6 +163,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
   CHECK_FALSE(tri.material.normal);
   CHECK_FALSE(tri.displacement.uniform);
   CHECK(tri.displacement.dice_rate == 2.0f);
+  CHECK(tri.displacement.normals == DisplacementNormals::kNormalMap);  // the default
   CHECK(tri.material.params.height_bias == -0.04f);  // default: half the default scale, downwards
 }
 
@@ -245,6 +247,13 @@ TEST_CASE("scene file errors name the file, the key and what was expected", "[sc
     CHECK_THAT(e, Contains("type.json") &&
                       Contains("objects[2].material.height_scale: expected a number in [0, 1]") &&
                       Contains("got \"0.1\""));
+  }
+  SECTION("unknown displacement normal source") {
+    const std::string e = ErrorOf(
+        "normals.json", std::string("{") + kCamera +
+                            R"(, "objects": [{"shape": "quad", "displacement": {"normals": "bumpy"}}]})");
+    CHECK_THAT(e, Contains("normals.json") && Contains("objects[0].displacement.normals") &&
+                      Contains("normal-map") && Contains("surface"));
   }
   SECTION("out of range") {
     const std::string e = ErrorOf(
