@@ -540,8 +540,9 @@ DisplacementSettings ReadDisplacement(const Node& node) {
   ReadIf(node, "max_level", d.max_level, [](const Node& n) { return n.Integer(1, 64); });
   ReadIf(node, "height_lod", d.height_lod, [](const Node& n) { return n.Number(0.0f, 16.0f); });
   ReadIf(node, "normals", d.normals, [](const Node& n) {
-    return n.Choice<DisplacementNormals>("a displacement normal source", {{"normal-map", DisplacementNormals::kNormalMap},
-                                                                          {"surface", DisplacementNormals::kSurface}});
+    return n.Choice<DisplacementNormals>("a displacement normal source",
+                                         {{"normal-map", DisplacementNormals::kNormalMap},
+                                          {"surface", DisplacementNormals::kSurface}});
   });
   return d;
 }

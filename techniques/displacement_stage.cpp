@@ -63,11 +63,17 @@ float HeightSlopeBound(const Texture& height) {
   for (const TextureLevel& level : height.levels) {
     const bool repeat = height.wrap == WrapMode::kRepeat;  // clamp and mirror add no step at the border
     int max_dx = 0, max_dy = 0;
-    auto red = [&](int x, int y) { return static_cast<int>(level.texels[static_cast<size_t>(y) * level.width + x] & 0xFFu); };
+    auto red = [&](int x, int y) {
+      return static_cast<int>(level.texels[static_cast<size_t>(y) * level.width + x] & 0xFFu);
+    };
     for (int y = 0; y < level.height; ++y) {
       for (int x = 0; x < level.width; ++x) {
-        if (x + 1 < level.width || (repeat && level.width > 1)) max_dx = std::max(max_dx, std::abs(red((x + 1) % level.width, y) - red(x, y)));
-        if (y + 1 < level.height || (repeat && level.height > 1)) max_dy = std::max(max_dy, std::abs(red(x, (y + 1) % level.height) - red(x, y)));
+        if (x + 1 < level.width || (repeat && level.width > 1)) {
+          max_dx = std::max(max_dx, std::abs(red((x + 1) % level.width, y) - red(x, y)));
+        }
+        if (y + 1 < level.height || (repeat && level.height > 1)) {
+          max_dy = std::max(max_dy, std::abs(red(x, (y + 1) % level.height) - red(x, y)));
+        }
       }
     }
     const float sx = max_dx / 255.0f * level.width, sy = max_dy / 255.0f * level.height;
@@ -218,7 +224,8 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t pa
 
 DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch) {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
-  const int level = std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
+  const int level =
+      std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
   PatchPlan plan{{static_cast<uint8_t>(level), 0, 0}, static_cast<uint8_t>(level), false};
   if (CulledByFrustum(c)) {
     ++frustum_culled_;
@@ -338,7 +345,8 @@ thread_local std::vector<uint32_t> tls_triangles;
 // Cached per thread by levels (uniform dicing uses one pattern).
 float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
   thread_local std::unordered_map<uint32_t, float> cache;
-  const uint32_t key = static_cast<uint32_t>(outer[0]) | outer[1] << 8 | outer[2] << 16 | static_cast<uint32_t>(inner) << 24;
+  const uint32_t key = static_cast<uint32_t>(outer[0]) | static_cast<uint32_t>(outer[1]) << 8 |
+                       static_cast<uint32_t>(outer[2]) << 16 | static_cast<uint32_t>(inner) << 24;
   if (const auto found = cache.find(key); found != cache.end()) return found->second;
   thread_local PatchTessellation pattern;
   TessellateTriangle(outer, inner, pattern);
@@ -417,8 +425,9 @@ void DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& ve
 //  * Without delta the micro-triangle is a graph of heights eta over the distorted flat one T(flat):
 //    its normal is det(T) 2A (n - g), A > 0 the flat area (the pattern keeps the patch's winding),
 //    |g| <= H |T^-1| F (the dual edges of T(flat) are T^-T those of the flat one; F =
-//    PatternShapeFactor * ReferenceMapCondition bounds sum |e_k| |e_k*| = 2 / sin(theta) there). delta adds at most 2A (F / 2) rho,
-//    rho = 2 Lambda sigma (|T| + H) + (Lambda sigma)^2. So with d = det T's lower bound,
+//    PatternShapeFactor * ReferenceMapCondition bounds sum |e_k| |e_k*| = 2 / sin(theta) there).
+//    delta adds at most 2A (F / 2) rho, rho = 2 Lambda sigma (|T| + H) + (Lambda sigma)^2 (with
+//    |e_b| |e_c| = 2A / sin(theta) <= A F). So with d = det T's lower bound,
 //    tan(tau) = (d |g| + (F / 2) rho) / (d - (F / 2) rho) bounds the micro-normals' angle from n.
 //  * Every micro-vertex lies in the hull of p_i +- nu_i D / sqrt(min nu_i . nu_j) (CulledByFrustum).
 //    If E - v makes an angle >= 90 + tau + margin with n for each hull vertex v — a convex cone
@@ -470,7 +479,8 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
   const float lb1 = glm::length(grad_b1), lb2 = glm::length(grad_b2);
   const float x_normal_row = glm::length(glm::dot(n, dn1) * grad_b1 + glm::dot(n, dn2) * grad_b2);
   const float x_norm = glm::length(dn1) * lb1 + glm::length(dn2) * lb2;
-  const float x_plane_norm = glm::length(dn1 - n * glm::dot(n, dn1)) * lb1 + glm::length(dn2 - n * glm::dot(n, dn2)) * lb2;
+  const float x_plane_norm =
+      glm::length(dn1 - n * glm::dot(n, dn1)) * lb1 + glm::length(dn2 - n * glm::dot(n, dn2)) * lb2;
   const float d = max_displacement_;
   const float lambda_max = d / x_min;
   const float lambda_lip = l / x_min + d * (x_normal_row + mu * x_norm) / (x_min * x_min);

@@ -2,7 +2,6 @@
 // that would explode (one error line, non-zero exit, no output file) before dicing it, and
 // --displacement-normals takes its two names and nothing else.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,25 +37,32 @@ std::string WriteStackedTriangles(int count) {
 
 }  // namespace
 
-TEST_CASE("a displacement draw above the micro-triangle cap fails at once with one error line", "[cli][displacement]") {
+TEST_CASE("a displacement draw above the micro-triangle cap fails at once with one error line",
+          "[cli][displacement]") {
   const std::string out = OutputDir() + "/cli_cap.png";
   std::filesystem::remove(out);
   // 12000 patches x 6144 = 73.7M micro-triangles, above the default cap of 2^26 = 67.1M.
   const std::string mesh = WriteStackedTriangles(12000);
   const auto start = std::chrono::steady_clock::now();
-  const KnurlRun r = RunKnurl("render --mesh " + mesh + " --technique displacement --dice-rate 0.25 --width 128 "
-                              "--height 128 --camera-eye 0,0,3 --camera-target 0,0,0 -o " + out);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const KnurlRun r = RunKnurl("render --mesh " + mesh +
+                              " --technique displacement --dice-rate 0.25 --width 128 "
+                              "--height 128 --camera-eye 0,0,3 --camera-target 0,0,0 -o " +
+                              out);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO("stderr: " << r.err << "(" << seconds << " s)");
   CHECK(r.exit_code != 0);
   CHECK(LineCount(r.err) == 1);
   CHECK(r.err.find("more than 67108864 micro-triangles") != std::string::npos);
   CHECK(r.err.find("--dice-rate") != std::string::npos);
   CHECK(!std::filesystem::exists(out));
-  CHECK(seconds < 6.0);  // refused from the count (measured 1 s), not after dicing 70M micro-triangles
+  CHECK(seconds <
+        6.0);  // refused from the count (measured 1 s), not after dicing 70M micro-triangles
 
-  const KnurlRun low = RunKnurl("render --scene sphere --technique displacement --max-micro-triangles 1000 --width 64 "
-                                "--height 48 -o " + out);
+  const KnurlRun low = RunKnurl(
+      "render --scene sphere --technique displacement --max-micro-triangles 1000 --width 64 "
+      "--height 48 -o " +
+      out);
   INFO("stderr: " << low.err);
   CHECK(low.exit_code != 0);
   CHECK(LineCount(low.err) == 1);
@@ -67,7 +73,8 @@ TEST_CASE("a displacement draw above the micro-triangle cap fails at once with o
 
 TEST_CASE("the flag --displacement-normals takes surface or normal-map", "[cli][displacement]") {
   const std::string out = OutputDir() + "/cli_normals.png";
-  const KnurlRun bad = RunKnurl("render --scene sphere --technique displacement --displacement-normals sideways -o " + out);
+  const KnurlRun bad = RunKnurl(
+      "render --scene sphere --technique displacement --displacement-normals sideways -o " + out);
   INFO("stderr: " << bad.err);
   CHECK(bad.exit_code != 0);
   CHECK(LineCount(bad.err) == 1);
@@ -75,8 +82,9 @@ TEST_CASE("the flag --displacement-normals takes surface or normal-map", "[cli][
   CHECK(bad.err.find("surface") != std::string::npos);
   for (const char* name : {"surface", "normal-map"}) {
     std::filesystem::remove(out);
-    const KnurlRun r = RunKnurl(std::string("render --scene sphere --technique displacement --displacement-normals ") +
-                                name + " --width 64 --height 48 -o " + out);
+    const KnurlRun r = RunKnurl(
+        std::string("render --scene sphere --technique displacement --displacement-normals ") +
+        name + " --width 64 --height 48 -o " + out);
     INFO(name << ": " << r.err);
     CHECK(r.exit_code == 0);
     CHECK(std::filesystem::exists(out));

@@ -2,13 +2,11 @@
 // only when the rasterizer would drop every micro-triangle it makes, checked triangle by triangle
 // with the rasterizer's own setup and image by image (with and without the cull, bit for bit), and
 // it skips a measurable share of a gently displaced sphere. Also the micro-triangle cap.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
-#include <numbers>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <numbers>
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
@@ -37,7 +35,8 @@ Texture GentleBumps() {
 }
 
 glm::mat4 View(glm::vec3 eye, glm::vec3 target, float fov_degrees) {
-  return glm::perspective(glm::radians(fov_degrees), 1.0f, 0.05f, 50.0f) * glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+  return glm::perspective(glm::radians(fov_degrees), 1.0f, 0.05f, 50.0f) *
+         glm::lookAt(eye, target, glm::vec3(0, 1, 0));
 }
 
 // Varyings 0..3 (world position, normal x) of the visible surface, per pixel.
@@ -58,7 +57,7 @@ struct CullCase {
   Mesh mesh;
   glm::mat4 view_projection;
   float scale;
-  int uniform_level;      // 0: adaptive dicing at 2 px
+  int uniform_level;        // 0: adaptive dicing at 2 px
   double min_culled_share;  // of all patches
   int min_covered;          // pixels
 };
@@ -75,11 +74,13 @@ DisplacementSettings SettingsOf(const CullCase& c) {
 
 // Every patch the cull skips, diced anyway: the rasterizer's setup (the same snapping and
 // orientation test) must reject each of its micro-triangles as back-facing.
-void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height, size_t& culled, size_t& patches) {
+void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height, size_t& culled,
+                                        size_t& patches) {
   const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
   DisplacementSettings settings = SettingsOf(c);
   settings.cull_back_faces = true;
-  DisplacedSurfaceSource source(vertices, c.mesh.indices, {}, height, settings, c.view_projection, kSize, kSize);
+  DisplacedSurfaceSource source(vertices, c.mesh.indices, {}, height, settings, c.view_projection,
+                                kSize, kSize);
   source.Prepare();
   std::vector<ClipVertex> micro;
   std::vector<uint32_t> triangles;
@@ -89,13 +90,17 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
     source.DicePatch(patch, micro, triangles);
     for (size_t t = 0; t < triangles.size(); t += 3) {
       TriangleSetup setup;
-      const ClipVertex &a = micro[triangles[t]], &b = micro[triangles[t + 1]], &d = micro[triangles[t + 2]];
-      if (a.clip.w <= 0.0f || b.clip.w <= 0.0f || d.clip.w <= 0.0f) continue;  // would be clipped first
+      const ClipVertex &a = micro[triangles[t]], &b = micro[triangles[t + 1]],
+                       &d = micro[triangles[t + 2]];
+      if (a.clip.w <= 0.0f || b.clip.w <= 0.0f || d.clip.w <= 0.0f)
+        continue;  // would be clipped first
       ++checked;
-      front_facing += SetupTriangle(a, b, d, kSurfaceVaryingCount, {kSize, kSize}, CullMode::kBack, setup);
+      front_facing +=
+          SetupTriangle(a, b, d, kSurfaceVaryingCount, {kSize, kSize}, CullMode::kBack, setup);
     }
   }
-  INFO(c.name << ": " << front_facing << " front-facing micro-triangles among " << checked << " of culled patches");
+  INFO(c.name << ": " << front_facing << " front-facing micro-triangles among " << checked
+              << " of culled patches");
   CHECK(front_facing == 0);
   culled = source.BackFaceCulledPatches();
   patches = source.PatchCount();
@@ -111,8 +116,10 @@ TEST_CASE("back-face culling before dicing never drops a micro-triangle the rast
   // the bumps' slopes turn towards the eye, so culling every patch whose flat triangle faces away
   // would lose those pixels.
   const CullCase cases[] = {
-      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
-      {"sheet from below", MakeQuad(16.0f, 8.0f, 96), View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}),
+       View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
+      {"sheet from below", MakeQuad(16.0f, 8.0f, 96),
+       View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
   };
   for (const CullCase& c : cases) {
     size_t culled = 0, patches = 0;
@@ -124,19 +131,25 @@ TEST_CASE("back-face culling before dicing never drops a micro-triangle the rast
   }
 }
 
-TEST_CASE("a displaced sphere and a sheet seen from behind render identically with and without patch culling",
-          "[displacement][culling]") {
+TEST_CASE(
+    "a displaced sphere and a sheet seen from behind render identically with and without patch "
+    "culling",
+    "[displacement][culling]") {
   const Texture bumps = GentleBumps();
   const CullCase cases[] = {
-      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}), View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
-      {"sheet from below", MakeQuad(16.0f, 8.0f, 96), View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
+      {"sphere", MakeUvSphere(1.0f, 48, 24, {2, 1}),
+       View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.03f, 0, 0.10, 2000},
+      {"sheet from below", MakeQuad(16.0f, 8.0f, 96),
+       View({0.0f, 0.0f, -0.3f}, {0.616f, 0.0f, 0.488f}, 100.0f), 0.05f, 6, 1e-4, 100},
   };
   for (const CullCase& c : cases) {
     const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
     DisplacementSettings settings = SettingsOf(c);
-    DisplacedSurfaceSource all(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    DisplacedSurfaceSource all(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection,
+                               kSize, kSize);
     settings.cull_back_faces = true;
-    DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection,
+                                   kSize, kSize);
     const std::vector<glm::vec4> reference = RenderPositions(all);
     const std::vector<glm::vec4> culled = RenderPositions(culling);
     int covered = 0, differ = 0;
@@ -145,21 +158,26 @@ TEST_CASE("a displaced sphere and a sheet seen from behind render identically wi
       differ += reference[i] != culled[i];
     }
     INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
-                << culling.BackFaceCulledPatches() << " of " << culling.PatchCount() << " patches culled");
-    CHECK(covered > c.min_covered);  // the sheet: every covered pixel is one naive patch culling loses
+                << culling.BackFaceCulledPatches() << " of " << culling.PatchCount()
+                << " patches culled");
+    CHECK(covered >
+          c.min_covered);  // the sheet: every covered pixel is one naive patch culling loses
     CHECK(culling.BackFaceCulledPatches() > 0);
     CHECK(differ == 0);
   }
 }
 
-TEST_CASE("a steep height field leaves patches seen from behind at a slant uncut", "[displacement][culling]") {
+TEST_CASE("a steep height field leaves patches seen from behind at a slant uncut",
+          "[displacement][culling]") {
   // Brick-like steps (slope 255 height units per UV unit at level 0): a micro-facet may face any
   // way, so only a bound as loose as the truth is sound — nothing may be culled here.
   TextureLevel level{64, 64, std::vector<uint32_t>(64 * 64)};
   for (int y = 0; y < 64; ++y) {
-    for (int x = 0; x < 64; ++x) level.texels[y * 64 + x] = PackRgba8(((x / 8) % 2) ? 255 : 0, 0, 0, 255);
+    for (int x = 0; x < 64; ++x)
+      level.texels[y * 64 + x] = PackRgba8(((x / 8) % 2) ? 255 : 0, 0, 0, 255);
   }
-  const Texture steps = MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "steps");
+  const Texture steps =
+      MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "steps");
   const Mesh sheet = MakeQuad(8.0f, 4.0f, 24);
   const SurfaceVertices vertices = BuildSurfaceVertices(sheet, glm::mat4(1.0f));
   DisplacementSettings settings;
@@ -167,13 +185,15 @@ TEST_CASE("a steep height field leaves patches seen from behind at a slant uncut
   settings.height_lod = 0.0f;
   settings.cull_back_faces = true;
   DisplacedSurfaceSource source(vertices, sheet.indices, {}, steps, settings,
-                                View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), kSize, kSize);
+                                View({0.0f, 0.0f, -0.4f}, {2.5f, 0.0f, 0.0f}, 100.0f), kSize,
+                                kSize);
   source.Prepare();
   CHECK(source.BackFaceCulledPatches() == 0);
   CHECK(source.FrustumCulledPatches() > 0);
 }
 
-TEST_CASE("a draw above the micro-triangle cap fails in Prepare, before any dicing", "[displacement]") {
+TEST_CASE("a draw above the micro-triangle cap fails in Prepare, before any dicing",
+          "[displacement]") {
   const Mesh sphere = MakeUvSphere(1.0f, 32, 16);
   const SurfaceVertices vertices = BuildSurfaceVertices(sphere, glm::mat4(1.0f));
   const Texture bumps = GentleBumps();
@@ -194,7 +214,8 @@ TEST_CASE("a draw above the micro-triangle cap fails in Prepare, before any dici
   CHECK_NOTHROW(at_cap.Prepare());
   settings.max_micro_triangles = count - 1;
   DisplacedSurfaceSource above(vertices, sphere.indices, {}, bumps, settings, view, kSize, kSize);
-  CHECK_THROWS_WITH(above.Prepare(), Catch::Contains("more than " + std::to_string(count - 1) + " micro-triangles"));
+  CHECK_THROWS_WITH(above.Prepare(),
+                    Catch::Contains("more than " + std::to_string(count - 1) + " micro-triangles"));
 }
 
 }  // namespace knurl::test

@@ -3,7 +3,6 @@
 // and displacement against relief mapping of the same height field seen head-on. Frames through
 // SceneRenderer, compared where both are covered (max and mean abs linear channel difference).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -31,7 +30,8 @@ TextureLevel GentleField() {
 }
 
 std::shared_ptr<Texture> Linear(const TextureLevel& level, int channels, const char* name) {
-  return std::make_shared<Texture>(MakeMipmappedTexture(level, channels, ColorSpace::kLinear, WrapMode::kRepeat, name));
+  return std::make_shared<Texture>(
+      MakeMipmappedTexture(level, channels, ColorSpace::kLinear, WrapMode::kRepeat, name));
 }
 
 // A 2 x 2 quad with uv 0..2 (1 UV unit = 1 world unit, as the normal map's strength assumes), grey,
@@ -47,7 +47,8 @@ Scene HeadOnQuad(const TextureLevel& height) {
   object.name = "quad";
   object.mesh = std::make_shared<Mesh>(MakeQuad(2.0f, 2.0f, 8));
   object.material.height = Linear(height, 1, "height");
-  object.material.normal = Linear(BakeNormalMap(height, kHeightScale * height.width, true), 4, "normal");
+  object.material.normal =
+      Linear(BakeNormalMap(height, kHeightScale * height.width, true), 4, "normal");
   object.material.albedo = Linear(TextureLevel{1, 1, {PackRgba8(110, 110, 110, 255)}}, 4, "grey");
   object.material.params.height_scale = kHeightScale;
   object.displacement.scale = kHeightScale;
@@ -63,12 +64,15 @@ RenderSettings Displacement(DisplacementNormals normals, Scene& scene) {
   return settings;
 }
 
-FrameDiff Compare(const std::string& name, const FrameBuffer& a, const FrameBuffer& b, float max_bound,
-                  float mean_bound) {
+FrameDiff Compare(const std::string& name, const FrameBuffer& a, const FrameBuffer& b,
+                  float max_bound, float mean_bound) {
   const FrameDiff d = CompareFrames(a, b, 2);
-  const bool write = d.max_abs > max_bound || d.mean_abs > mean_bound || std::getenv("KNURL_WRITE_TEST_IMAGES");
-  const std::string where = write ? " (images in " + WriteComparison(name, a, b) + ")" : std::string();
-  INFO(name << ": max " << d.max_abs << ", mean " << d.mean_abs << " over " << d.compared << " pixels" << where);
+  const bool write =
+      d.max_abs > max_bound || d.mean_abs > mean_bound || std::getenv("KNURL_WRITE_TEST_IMAGES");
+  const std::string where =
+      write ? " (images in " + WriteComparison(name, a, b) + ")" : std::string();
+  INFO(name << ": max " << d.max_abs << ", mean " << d.mean_abs << " over " << d.compared
+            << " pixels" << where);
   CHECK(d.compared > 20000);
   CHECK(d.coverage_differs == 0);
   CHECK(d.max_abs <= max_bound);
@@ -83,12 +87,15 @@ constexpr int kWidth = 192, kHeight = 144;
 TEST_CASE("surface normals and the normal map of the same gentle height field shade alike",
           "[displacement][normals]") {
   Scene scene = HeadOnQuad(GentleField());
-  const auto surface = RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
-  const auto mapped = RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
+  const auto surface =
+      RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
+  const auto mapped =
+      RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
   Compare("surface-vs-normal-map", *surface, *mapped, 0.015f, 0.002f);  // measured 0.0070, 0.00088
 }
 
-TEST_CASE("on a flat height field both normal sources give the undisplaced shading", "[displacement][normals]") {
+TEST_CASE("on a flat height field both normal sources give the undisplaced shading",
+          "[displacement][normals]") {
   const TextureLevel flat{1, 1, {PackRgba8(0, 0, 0, 255)}};
   Scene scene = HeadOnQuad(flat);
   // The undisplaced quad: bump of a constant height is the geometric normal exactly; 'normal' reads
@@ -98,23 +105,29 @@ TEST_CASE("on a flat height field both normal sources give the undisplaced shadi
   normal.technique = Technique::kNormal;
   const auto geometric = RenderScene(scene, bump, kWidth, kHeight);
   const auto flat_mapped = RenderScene(scene, normal, kWidth, kHeight);
-  const auto surface = RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
-  const auto mapped = RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
+  const auto surface =
+      RenderScene(scene, Displacement(DisplacementNormals::kSurface, scene), kWidth, kHeight);
+  const auto mapped =
+      RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
   // Only interpolation over micro-triangles instead of two triangles differs.
-  Compare("flat-surface-vs-undisplaced", *surface, *geometric, 1e-4f, 1e-5f);  // measured 9e-6, 7e-7
+  Compare("flat-surface-vs-undisplaced", *surface, *geometric, 1e-4f,
+          1e-5f);  // measured 9e-6, 7e-7
   Compare("flat-normal-map-vs-undisplaced", *mapped, *flat_mapped, 1e-4f, 1e-5f);
 }
 
-TEST_CASE("head-on, displacement and relief of the same gentle height field agree", "[displacement][normals]") {
+TEST_CASE("head-on, displacement and relief of the same gentle height field agree",
+          "[displacement][normals]") {
   // Relief's polygon is the top of the relief (depth 1 - h below it); displacement with bias
   // -scale puts white on the polygon too, so both show the same surface, shaded with the same map.
   Scene scene = HeadOnQuad(GentleField());
   scene.objects.front().displacement.bias = -kHeightScale;
-  const auto displaced = RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
+  const auto displaced =
+      RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
   RenderSettings relief;
   relief.technique = Technique::kRelief;
   const auto searched = RenderScene(scene, relief, kWidth, kHeight);
-  Compare("displacement-vs-relief", *displaced, *searched, 0.002f, 2e-4f);  // measured 1.0e-4, 5.8e-6
+  Compare("displacement-vs-relief", *displaced, *searched, 0.002f,
+          2e-4f);  // measured 1.0e-4, 5.8e-6
 }
 
 }  // namespace knurl::test
