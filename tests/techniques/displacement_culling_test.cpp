@@ -167,6 +167,34 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("mirrored and orthographic views get no back-face culling", "[displacement][culling]") {
+  // The cull trusts the orientation convention of glm::perspective * glm::lookAt (det of the x, y,
+  // w rows < 0); a mirrored view flips which side the rasterizer keeps and an orthographic one has
+  // no centre of projection, so both must keep every patch.
+  const Texture bumps = GentleBumps();
+  const Mesh sphere = MakeUvSphere(1.0f, 48, 24, {2, 1});
+  const SurfaceVertices vertices = BuildSurfaceVertices(sphere, glm::mat4(1.0f));
+  DisplacementSettings settings;
+  settings.scale = 0.03f;
+  settings.height_lod = 0.0f;
+  settings.cull_back_faces = true;
+  const glm::mat4 view = View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f);
+  const glm::mat4 mirrored = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f)) * view;
+  const glm::mat4 orthographic =
+      glm::ortho(-1.5f, 1.5f, -1.5f, 1.5f, 0.1f, 10.0f) *
+      glm::lookAt(glm::vec3(0.3f, 0.4f, 3.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0));
+  size_t culled[3];
+  int i = 0;
+  for (const glm::mat4& vp : {view, mirrored, orthographic}) {
+    DisplacedSurfaceSource source(vertices, sphere.indices, {}, bumps, settings, vp, kSize, kSize);
+    source.Prepare();
+    culled[i++] = source.BackFaceCulledPatches();
+  }
+  CHECK(culled[0] > 0);
+  CHECK(culled[1] == 0);
+  CHECK(culled[2] == 0);
+}
+
 TEST_CASE("a steep height field leaves patches seen from behind at a slant uncut",
           "[displacement][culling]") {
   // Brick-like steps (slope 255 height units per UV unit at level 0): a micro-facet may face any
