@@ -29,6 +29,8 @@ struct SceneOptions {
   std::optional<std::string> normal_space, normal_format, height_convention, self_shadow, lighting_space;
   std::optional<std::string> exact_surface;
   std::optional<int> exact_step_cap;
+  std::optional<std::string> displacement_normals;
+  size_t max_micro_triangles = kDefaultMaxMicroTriangles;
   bool normal_green_down = false;
   std::optional<float> height_scale, height_bias, displacement_bias, shadow_softness, dice_rate;
   std::optional<int> min_layers, max_layers, refine_steps;
