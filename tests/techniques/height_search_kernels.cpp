@@ -15,6 +15,7 @@
 
 #include "techniques/height_search-inl.h"
 #include "techniques/texture_sampler-inl.h"
+#include "tests/techniques/lane_io-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl::test {
@@ -28,38 +29,6 @@ using kn::DI;
 using kn::MF;
 using kn::VF;
 using kn::VI;
-
-constexpr size_t kMaxLanes = 16;  // DF is capped at 16 float lanes
-
-// Lanes [first, first + N) of get(items[.]), repeating the last item past the end.
-template <class T, class Get>
-HWY_INLINE VF LoadLanes(const std::vector<T>& items, size_t first, Get get) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  for (size_t j = 0; j < hn::Lanes(df); ++j) {
-    lanes[j] = get(items[std::min(first + j, items.size() - 1)]);
-  }
-  return hn::Load(df, lanes);
-}
-
-HWY_INLINE VI LoadLevels(const std::vector<int>& levels, size_t first) {
-  const DI di;
-  alignas(64) int32_t lanes[kMaxLanes];
-  for (size_t j = 0; j < hn::Lanes(di); ++j) {
-    lanes[j] = levels[std::min(first + j, levels.size() - 1)];
-  }
-  return hn::Load(di, lanes);
-}
-
-// Hands the valid lanes of `value` to put(out[first + j], lane j).
-template <class T, class Put>
-HWY_INLINE void StoreLanes(VF value, size_t first, std::vector<T>& out, Put put) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  hn::Store(value, df, lanes);
-  for (size_t j = 0; j < hn::Lanes(df) && first + j < out.size(); ++j)
-    put(out[first + j], lanes[j]);
-}
 
 // DepthField evaluated per lane, the `depth_at` of the searches.
 struct AnalyticDepth {

@@ -11,6 +11,7 @@
 #include <hwy/highway.h>
 
 #include "techniques/height_field_traversal-inl.h"
+#include "tests/techniques/lane_io-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl::test {
@@ -23,24 +24,6 @@ using kn::DF;
 using kn::MF;
 using kn::VF;
 
-constexpr size_t kMaxLanes = 16;  // DF is capped at 16 float lanes
-
-template <class T, class Get>
-HWY_INLINE VF Load(const std::vector<T>& items, size_t first, Get get) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  for (size_t j = 0; j < hn::Lanes(df); ++j) lanes[j] = get(items[std::min(first + j, items.size() - 1)]);
-  return hn::Load(df, lanes);
-}
-
-template <class T, class Put>
-HWY_INLINE void Store(VF value, size_t first, std::vector<T>& out, Put put) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  hn::Store(value, df, lanes);
-  for (size_t j = 0; j < hn::Lanes(df) && first + j < out.size(); ++j) put(out[first + j], lanes[j]);
-}
-
 kn::ExactSearchSettings Settings(const ExactSearchConfig& c) {
   return {c.scale, c.step_cap, c.fallback_layers, c.refine_steps, c.start_level};
 }
@@ -52,14 +35,14 @@ std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchCon
   std::vector<ExactSearchHit> hits(rays.size());
   for (size_t i = 0; i < rays.size(); i += hn::Lanes(df)) {
     const kn::ExactHit h = kn::ExactViewHit(
-        chain, Load(rays, i, [](const ViewRay& r) { return r.u; }), Load(rays, i, [](const ViewRay& r) { return r.v; }),
-        Load(rays, i, [](const ViewRay& r) { return r.vx; }), Load(rays, i, [](const ViewRay& r) { return r.vy; }),
-        Load(rays, i, [](const ViewRay& r) { return r.vz; }), Settings(config), all);
-    Store(h.u, i, hits, [](ExactSearchHit& o, float x) { o.u = x; });
-    Store(h.v, i, hits, [](ExactSearchHit& o, float x) { o.v = x; });
-    Store(h.depth, i, hits, [](ExactSearchHit& o, float x) { o.depth = x; });
-    Store(h.steps, i, hits, [](ExactSearchHit& o, float x) { o.steps = x; });
-    Store(hn::IfThenElseZero(h.capped, hn::Set(df, 1.0f)), i, hits,
+        chain, LoadLanes(rays, i, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.v; }),
+        LoadLanes(rays, i, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.vy; }),
+        LoadLanes(rays, i, [](const ViewRay& r) { return r.vz; }), Settings(config), all);
+    StoreLanes(h.u, i, hits, [](ExactSearchHit& o, float x) { o.u = x; });
+    StoreLanes(h.v, i, hits, [](ExactSearchHit& o, float x) { o.v = x; });
+    StoreLanes(h.depth, i, hits, [](ExactSearchHit& o, float x) { o.depth = x; });
+    StoreLanes(h.steps, i, hits, [](ExactSearchHit& o, float x) { o.steps = x; });
+    StoreLanes(hn::IfThenElseZero(h.capped, hn::Set(df, 1.0f)), i, hits,
           [](ExactSearchHit& o, float x) { o.capped = x > 0.5f; });
   }
   return hits;
@@ -72,14 +55,14 @@ std::vector<float> Shadow(const MaxMipView& chain, const ExactSearchConfig& conf
   std::vector<float> lit(hits.size());
   for (size_t i = 0; i < hits.size(); i += hn::Lanes(df)) {
     kn::ExactHit h;  // ExactSelfShadow reads the hit's position and depth only
-    h.u = Load(hits, i, [](const ExactSearchHit& x) { return x.u; });
-    h.v = Load(hits, i, [](const ExactSearchHit& x) { return x.v; });
-    h.depth = Load(hits, i, [](const ExactSearchHit& x) { return x.depth; });
+    h.u = LoadLanes(hits, i, [](const ExactSearchHit& x) { return x.u; });
+    h.v = LoadLanes(hits, i, [](const ExactSearchHit& x) { return x.v; });
+    h.depth = LoadLanes(hits, i, [](const ExactSearchHit& x) { return x.depth; });
     h.steps = hn::Zero(df);
     h.capped = hn::FirstN(df, 0);
     const VF shadow = kn::ExactSelfShadow(chain, h, hn::Set(df, light.x), hn::Set(df, light.y), hn::Set(df, light.z),
                                           Settings(config), all);
-    Store(shadow, i, lit, [](float& o, float x) { o = x; });
+    StoreLanes(shadow, i, lit, [](float& o, float x) { o = x; });
   }
   return lit;
 }

@@ -13,6 +13,7 @@
 
 #include "techniques/surface_shading-inl.h"
 #include "techniques/texture_sampler-inl.h"
+#include "tests/techniques/lane_io-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl::test {
@@ -25,31 +26,6 @@ using kn::DF;
 using kn::DI;
 using kn::VF;
 using kn::VI;
-
-constexpr size_t kMaxLanes = 16;  // DF is capped at 16 float lanes
-
-template <class T, class Get>
-HWY_INLINE VF LoadLanes(const std::vector<T>& items, size_t first, Get get) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  for (size_t j = 0; j < hn::Lanes(df); ++j) lanes[j] = get(items[std::min(first + j, items.size() - 1)]);
-  return hn::Load(df, lanes);
-}
-
-HWY_INLINE VI LoadLevels(const std::vector<int>& levels, size_t first) {
-  const DI di;
-  alignas(64) int32_t lanes[kMaxLanes];
-  for (size_t j = 0; j < hn::Lanes(di); ++j) lanes[j] = levels[std::min(first + j, levels.size() - 1)];
-  return hn::Load(di, lanes);
-}
-
-template <class T, class Put>
-HWY_INLINE void StoreLanes(VF value, size_t first, std::vector<T>& out, Put put) {
-  const DF df;
-  alignas(64) float lanes[kMaxLanes];
-  hn::Store(value, df, lanes);
-  for (size_t j = 0; j < hn::Lanes(df) && first + j < out.size(); ++j) put(out[first + j], lanes[j]);
-}
 
 HWY_INLINE void StoreRg(const kn::Rg& c, size_t first, std::vector<glm::vec2>& out) {
   StoreLanes(c.r, first, out, [](glm::vec2& p, float x) { p.x = x; });
