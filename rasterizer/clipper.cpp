@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace knurl {
 namespace {
@@ -20,8 +21,11 @@ glm::vec4 ClipPlane(int index, float guard_band) {
   }
 }
 
-// NaN compares false everywhere, so a NaN coordinate counts as outside every plane.
-bool Inside(float distance) { return distance >= 0.0f; }
+// A non-finite distance (a NaN coordinate, or an infinite one, e.g. w = inf) counts as outside
+// every plane, so no such vertex is ever passed on: NaN fails both compares, +inf the second.
+bool Inside(float distance) {
+  return distance >= 0.0f && distance <= std::numeric_limits<float>::max();
+}
 
 ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, float t, int varying_count) {
   ClipVertex r;

@@ -22,12 +22,19 @@ struct PlaneBuilder {
   }
 };
 
+// Largest 1/w accepted (w >= 2^-64). Plane coefficients of 1/w and varying/w (varyings up to the
+// loaders' 1e7 ~ 2^24) are differences over edges >= 1/256 pixel divided by areas >= 2^-16
+// pixel^2, so they stay below about 2^64 * 2^24 * 2^16 * 2^16 = 2^120, inside float's 2^128; a
+// denormal w would make 1/w itself overflow float. Real projections keep w >= the near distance.
+constexpr double kMaxInverseW = 0x1p64;
+
 }  // namespace
 
 bool ProjectVertex(const ClipVertex& v, const Viewport& vp, ScreenVertex& out) {
   const float w = v.clip.w;
   if (!(w > 0.0f) || !std::isfinite(w)) return false;
   const double inv_w = 1.0 / w;
+  if (!(inv_w <= kMaxInverseW)) return false;
   const double ndc_x = v.clip.x * inv_w, ndc_y = v.clip.y * inv_w, ndc_z = v.clip.z * inv_w;
   // OpenGL viewport transform; screen rows grow downwards (row 0 = top), hence 1 - y.
   const double sx = (ndc_x * 0.5 + 0.5) * vp.width * kSubpixelOne;

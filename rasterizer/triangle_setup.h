@@ -60,8 +60,8 @@ struct ScreenVertex {
   const float* varyings;
 };
 
-// Viewport transform and snapping; false for w <= 0, non-finite values or positions outside the
-// guard band (the clipper keeps those away).
+// Viewport transform and snapping; false for w <= 0, w < 2^-64 (1/w would overflow the float
+// planes), non-finite values or positions outside the guard band (the clipper keeps those away).
 bool ProjectVertex(const ClipVertex& v, const Viewport& viewport, ScreenVertex& out);
 
 // Setup from projected vertices (shared vertices are projected once).

@@ -2,14 +2,15 @@
 include(Catch)
 file(GLOB_RECURSE knurl_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB_RECURSE knurl_test_helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rasterizer/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/techniques/*.cpp)
-list(FILTER knurl_test_helpers EXCLUDE REGEX "_test\\.cpp$")
+     ${CMAKE_CURRENT_SOURCE_DIR}/techniques/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
+list(FILTER knurl_test_helpers EXCLUDE REGEX "_test\\.cpp$|fuzz/fuzz_main\\.cpp$")
 add_executable(knurl_tests test_main.cpp test_support.cpp ${knurl_test_helpers} ${knurl_test_sources})
 target_include_directories(knurl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
 target_link_libraries(knurl_tests PRIVATE knurl_scenes Catch2::Catch2)
 target_compile_definitions(knurl_tests PRIVATE
   KNURL_DEFAULT_ASSETS_DIR="${KNURL_ASSETS_DIR}"
   KNURL_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+  KNURL_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
   KNURL_BINARY="$<TARGET_FILE:knurl>")
 add_dependencies(knurl_tests knurl)
 catch_discover_tests(knurl_tests PROPERTIES TIMEOUT 300)
