@@ -18,4 +18,17 @@ glm::vec3 ParseVec3(const std::string& flag, const std::string& text) {
   return v;
 }
 
+CLI::Validator FiniteRange(float lo, float hi) {
+  const CLI::Range range(lo, hi);
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        float value = 0.0f;
+        if (CLI::detail::lexical_cast(text, value) && !std::isfinite(value)) {
+          return "Value " + text + " is not a finite number";
+        }
+        return range(text);
+      },
+      range.get_description());
+}
+
 }  // namespace knurl::cli

@@ -37,7 +37,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256))->capture_default_str();
   c.add_option("--camera-eye", o.camera_eye, "camera position x,y,z");
   c.add_option("--camera-target", o.camera_target, "point the camera looks at x,y,z");
-  c.add_option("--fov", o.fov, "vertical field of view in degrees")->check(CLI::Range(1.0f, 179.0f));
+  c.add_option("--fov", o.fov, "vertical field of view in degrees")->check(FiniteRange(1.0f, 179.0f));
   c.add_option("--light-dir", o.light_dir, "direction towards the light x,y,z");
   c.add_option("--aov", o.aov, "buffer to write: color|depth|normal|uv")->capture_default_str();
   c.add_option("--mesh", o.mesh, "OBJ or glTF (.gltf/.glb, with its baseColor and normal textures) mesh file to render instead of the scene's objects");
@@ -50,20 +50,20 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--normal-format", o.normal_format, "normal map channels kept: rgb|rg (z rebuilt)");
   c.add_flag("--normal-green-down", o.normal_green_down, "normal map is DirectX-style (green = -Y)");
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
-  c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));
-  c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(CLI::Range(-1.0f, 1.0f));
+  c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(FiniteRange(0.0f, 1.0f));
+  c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(FiniteRange(-1.0f, 1.0f));
   c.add_option("--min-layers", o.min_layers, "search layers head-on")->check(CLI::Range(1, 512));
   c.add_option("--max-layers", o.max_layers, "search layers at grazing angles")->check(CLI::Range(1, 512));
   c.add_option("--refine-steps", o.refine_steps, "relief binary refinement steps")->check(CLI::Range(0, 32));
   c.add_option("--self-shadow", o.self_shadow, "height-field self-shadowing: none|hard|soft");
-  c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
+  c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(FiniteRange(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
   c.add_flag("--depth-out", o.depth_out, "relief/pom/steep write the depth of the found intersection");
   c.add_option("--shadows", o.shadows, "shadow map from the light: on|off")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution")->check(CLI::Range(64, 8192))->capture_default_str();
   c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps)")->check(CLI::Range(0, 4))->capture_default_str();
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
-      ->check(CLI::Range(0.25f, 64.0f));
+      ->check(FiniteRange(0.25f, 64.0f));
 }
 
 Scene BuildScene(const SceneOptions& o) {

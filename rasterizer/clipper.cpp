@@ -27,11 +27,15 @@ bool Inside(float distance) {
   return distance >= 0.0f && distance <= std::numeric_limits<float>::max();
 }
 
-ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, float t, int varying_count) {
+// The position is interpolated in double: an enormous triangle (NDC ~ 1e10, a vertex far beyond
+// the guard band) cut at the guard band needs t to 1e-10, and a float a + (b - a) t would put the
+// cut point up to a float ulp of the far vertex (here 2^16 pixels) off the plane.
+ClipVertex Lerp(const ClipVertex& a, const ClipVertex& b, double t, int varying_count) {
   ClipVertex r;
-  r.clip = a.clip + (b.clip - a.clip) * t;
+  r.clip = glm::vec4(glm::dvec4(a.clip) + (glm::dvec4(b.clip) - glm::dvec4(a.clip)) * t);
+  const float tf = static_cast<float>(t);
   for (int i = 0; i < varying_count; ++i) {
-    r.varyings[i] = a.varyings[i] + (b.varyings[i] - a.varyings[i]) * t;
+    r.varyings[i] = a.varyings[i] + (b.varyings[i] - a.varyings[i]) * tf;
   }
   return r;
 }
@@ -100,9 +104,12 @@ void ClipTriangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
         const bool from_current = Inside(d_current);
         const ClipVertex& in_v = from_current ? current : next;
         const ClipVertex& out_v = from_current ? next : current;
-        const float d_in = from_current ? d_current : d_next;
-        const float d_out = from_current ? d_next : d_current;
-        const float t = d_in / (d_in - d_out);
+        const glm::dvec4 plane_d(plane);
+        const double d_in = glm::dot(plane_d, glm::dvec4(in_v.clip));
+        const double d_out = glm::dot(plane_d, glm::dvec4(out_v.clip));
+        // Float and double distances can disagree in sign by a rounding error: t stays in [0, 1].
+        const double span = d_in - d_out;
+        const double t = span > 0.0 ? std::clamp(d_in / span, 0.0, 1.0) : 0.0;
         (*output)[out_count++] = Lerp(in_v, out_v, t, varying_count);
       }
     }
