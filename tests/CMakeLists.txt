@@ -14,3 +14,19 @@ target_compile_definitions(knurl_tests PRIVATE
   KNURL_BINARY="$<TARGET_FILE:knurl>")
 add_dependencies(knurl_tests knurl)
 catch_discover_tests(knurl_tests PROPERTIES TIMEOUT 300)
+
+# ThreadSanitizer run (KNURL_TSAN, tools/sanitize.sh): the rasterizer's multi-threaded tests
+# (Renderer with 2 threads: parallel binning, parallel tiles, scratch tiles, resolve) in a binary of
+# their own that needs no technique shaders, so the TSan build stays small. interpolation_test.cpp
+# is left out: it renders built-in scenes, which need the techniques.
+if(KNURL_TSAN)
+  file(GLOB knurl_raster_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rasterizer/*.cpp)
+  list(FILTER knurl_raster_test_sources EXCLUDE REGEX "interpolation_test\\.cpp$")
+  add_executable(knurl_raster_tests test_main.cpp test_support.cpp ${knurl_raster_test_sources})
+  target_include_directories(knurl_raster_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
+  target_link_libraries(knurl_raster_tests PRIVATE knurl_rasterizer Catch2::Catch2)
+  target_compile_definitions(knurl_raster_tests PRIVATE
+    KNURL_DEFAULT_ASSETS_DIR="${KNURL_ASSETS_DIR}"
+    KNURL_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+    KNURL_BINARY="$<TARGET_FILE:knurl>")
+endif()

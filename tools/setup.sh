@@ -2,7 +2,8 @@
 # The README's two commands: installs the Debian packages knurl needs (only those missing),
 # configures and builds into build/, then
 #   tools/setup.sh render   renders the default scene to knurl.png
-#   tools/setup.sh test     runs the whole test suite through CTest (what .ci/run does)
+#   tools/setup.sh test     runs the whole test suite through CTest, then the sanitizer builds of
+#                           tools/sanitize.sh (ASan+UBSan suite, TSan raster tests): what .ci/run does
 # A fresh Debian 12 machine needs nothing else.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,5 +42,6 @@ case "$mode" in
     build/knurl render -o knurl.png
     echo "setup: wrote $(pwd)/knurl.png" ;;
   test)
-    ctest --test-dir build --output-on-failure -j"$(nproc)" ;;
+    ctest --test-dir build --output-on-failure -j"$(nproc)"
+    tools/sanitize.sh ;;
 esac

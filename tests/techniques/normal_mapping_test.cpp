@@ -247,6 +247,34 @@ TEST_CASE(
   CHECK(d.mean_abs < 0.003f);                                           // measured 0.0011
 }
 
+TEST_CASE("a normal map that is not unit length shades as its normalised version", "[normal_mapping]") {
+  // Texels (160, 128, 191) decode to c * 2 - 1 = (0.255, 0.004, 0.498), length 0.56. The shader
+  // normalises, so they must shade like (186, 128, 241), the bytes nearest that direction (0.26
+  // degrees off it after decoding): a short map must neither darken nor produce NaN.
+  const glm::mat4 model = Placed();
+  const glm::vec3 eye = glm::vec3(model[3]) + glm::mat3(model) * glm::vec3(0.3f, 0.2f, 1.8f);
+  Material short_normals, unit_normals;
+  short_normals.albedo = unit_normals.albedo = Solid(PackRgba8(110, 110, 110, 255));
+  short_normals.normal = Solid(PackRgba8(160, 128, 191, 255));
+  unit_normals.normal = Solid(PackRgba8(186, 128, 241, 255));
+  Material flat = short_normals;
+  flat.normal = Solid(PackRgba8(128, 128, 255, 255));
+  for (LightingSpace space : {LightingSpace::kWorldPerPixel, LightingSpace::kTangentPerVertex}) {
+    short_normals.params.lighting_space = unit_normals.params.lighting_space = space;
+    flat.params.lighting_space = space;
+    const Scene short_scene = OneObject(MakeQuad(2.0f, 1.0f), short_normals, model, eye);
+    Scene unit_scene = short_scene, flat_scene = short_scene;
+    unit_scene.objects.front().material = unit_normals;
+    flat_scene.objects.front().material = flat;
+    const auto a = RenderScene(short_scene, WithTechnique(Technique::kNormal), 128, 96);
+    const auto b = RenderScene(unit_scene, WithTechnique(Technique::kNormal), 128, 96);
+    const auto c = RenderScene(flat_scene, WithTechnique(Technique::kNormal), 128, 96);
+    const FrameDiff d = CheckClose("short-vs-unit-normal-map", *a, *b, 0.005f);  // measured 0
+    CHECK(d.compared > 3000);
+    CHECK(CompareFrames(*a, *c).max_abs > 0.02f);  // the map's 27-degree tilt shows (0.026)
+  }
+}
+
 TEST_CASE("bump from a height field and the normal map baked from it agree", "[normal_mapping]") {
   // Bump differentiates the bilinear height one texel either side; the map holds the same central
   // differences at texel centres, interpolated between them. Magnified (LOD 0), a smooth field.
