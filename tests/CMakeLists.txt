@@ -17,9 +17,10 @@ catch_discover_tests(knurl_tests PROPERTIES TIMEOUT 300)
 
 # ThreadSanitizer run (KNURL_TSAN, tools/sanitize.sh): the rasterizer's multi-threaded tests
 # (Renderer with 2 threads: parallel binning, parallel tiles, scratch tiles, resolve) in a binary of
-# their own that needs no technique shaders, so the TSan build stays small. interpolation_test.cpp
-# is left out: it renders built-in scenes, which need the techniques.
-if(KNURL_TSAN)
+# their own that needs no technique shaders, so the TSan build stays small (with KNURL_SANITIZE it
+# is a quick ASan + UBSan check of the rasterizer alone). interpolation_test.cpp is left out: it
+# renders built-in scenes, which need the techniques.
+if(KNURL_TSAN OR KNURL_SANITIZE)
   file(GLOB knurl_raster_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rasterizer/*.cpp)
   list(FILTER knurl_raster_test_sources EXCLUDE REGEX "interpolation_test\\.cpp$")
   add_executable(knurl_raster_tests test_main.cpp test_support.cpp ${knurl_raster_test_sources})

@@ -132,9 +132,17 @@ std::string PercentDecode(const std::string& uri) {
   return out;
 }
 
-std::string TrimTrailingNewlines(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  return s;
+// tinygltf ends every message it collects with a newline: they become one line, "; "-separated.
+std::string OneLine(const std::string& messages) {
+  std::string line;
+  size_t start = 0;
+  while (start < messages.size()) {
+    size_t end = messages.find_first_of("\r\n", start);
+    if (end == std::string::npos) end = messages.size();
+    if (end > start) line += (line.empty() ? "" : "; ") + messages.substr(start, end - start);
+    start = end + 1;
+  }
+  return line;
 }
 
 bool StartsWithGlbMagic(const std::string& path, const std::string& where) {
@@ -751,8 +759,8 @@ GltfScene LoadGltf(const std::string& path) {
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
                          : loader.LoadASCIIFromFile(&model, &error, &warning, path);
   if (!ok) {
-    throw std::runtime_error(where + (error.empty() ? "tinygltf could not parse the file"
-                                                    : TrimTrailingNewlines(error)));
+    const std::string reason = OneLine(error);
+    throw std::runtime_error(where + (reason.empty() ? "tinygltf could not parse the file" : reason));
   }
   return SceneBuilder(model, path).Build();
 }
