@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 
 #include "rasterizer/clipper.h"
+#include "rasterizer/thread_sanitizer.h"
 
 namespace knurl {
 namespace {
@@ -74,7 +75,11 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
   const size_t wave_size = kChunksPerWavePerThread * static_cast<size_t>(threads_);
   const float guard_band = GuardBandNdc(target.Width(), target.Height());
   const int tile_count = target.TileCount();
+  // The arena may run the frame on one of its own threads.
+  ForkJoinEdges frame_edges;
+  frame_edges.Fork();
   impl_->arena.execute([&] {
+    frame_edges.EnterBody();
     std::vector<ChunkRef> chunks;
     for (size_t d = 0; d < draws.size(); ++d) {
       draws[d].geometry->Prepare();
@@ -91,9 +96,12 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
     do {
       const size_t last = std::min(chunks.size(), first + wave_size);
       // Front end: each chunk into its own binner.
+      ForkJoinEdges front_end;
+      front_end.Fork();
       tbb::parallel_for(
           tbb::blocked_range<size_t>(first, last, 1),
           [&](const tbb::blocked_range<size_t>& range) {
+            front_end.EnterBody();
             for (size_t i = range.begin(); i != range.end(); ++i) {
               const DrawCommand& draw = draws[chunks[i].draw];
               Binner& binner = *impl_->binners[i - first];
@@ -107,8 +115,10 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
               binner.Reset(config);
               draw.geometry->EmitChunk(chunks[i].chunk, binner);
             }
+            front_end.LeaveBody();
           },
           tbb::simple_partitioner());
+      front_end.Join();
       size_t wave_bytes = 0;
       for (size_t i = first; i < last; ++i) {
         const Binner& binner = *impl_->binners[i - first];
@@ -119,9 +129,12 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
       stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, wave_bytes);
       ++stats.waves;
       // Back end: every tile replays this wave's chunks in order.
+      ForkJoinEdges back_end;
+      back_end.Fork();
       tbb::parallel_for(
           tbb::blocked_range<int>(0, tile_count, 1),
           [&](const tbb::blocked_range<int>& range) {
+            back_end.EnterBody();
             for (int tile = range.begin(); tile != range.end(); ++tile) {
               TileShadeJob job;
               if (use_scratch) {
@@ -153,12 +166,16 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const glm::vec4& clear_col
               }
               if (last == chunks.size() && tile_done) tile_done(tile, job.color, job.depth);
             }
+            back_end.LeaveBody();
           },
           tbb::simple_partitioner());
+      back_end.Join();
       cleared = true;
       first = last;
     } while (first < chunks.size());
+    frame_edges.LeaveBody();
   });
+  frame_edges.Join();
   return stats;
 }
 
