@@ -116,8 +116,12 @@ void ClipTriangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
     std::swap(input, output);
     count = out_count;
   }
-  out.count = count;
-  for (int i = 0; i < count; ++i) out.vertices[i] = (*input)[i];
+  // A vertex at the eye (z = w = 0 lies on both the near and the far plane) projects nowhere:
+  // dropping it keeps the polygon convex and inside the clipped one (found by fuzz_triangle_setup).
+  out.count = 0;
+  for (int i = 0; i < count; ++i) {
+    if ((*input)[i].clip.w > 0.0f) out.vertices[out.count++] = (*input)[i];
+  }
 }
 
 }  // namespace knurl

@@ -23,10 +23,9 @@ endfunction()
 knurl_fuzzer(obj_loader FuzzObjLoader ${fuzz_mesh_sources})
 knurl_fuzzer(gltf_loader FuzzGltfLoader ${fuzz_mesh_sources})
 knurl_fuzzer(triangle_setup FuzzTriangleSetup ${fuzz_raster_sources})
-# technique.cpp also maps techniques to their shaders, which the parser never calls: the linker
-# drops those functions instead of needing the shader sources.
+# The parser maps technique names through techniques/technique.cpp, which also refers to the
+# shaders: this one links the whole technique library (a slower build).
 knurl_fuzzer(scene_file FuzzSceneFile ${fuzz_mesh_sources} ${src}/scenes/scene_file.cpp
              ${src}/scenes/bench_spec.cpp ${src}/scenes/procedural_materials.cpp
-             ${src}/scenes/procedural_textures.cpp ${src}/scenes/shapes.cpp ${src}/techniques/technique.cpp)
-target_compile_options(fuzz_scene_file PRIVATE -ffunction-sections)
-target_link_options(fuzz_scene_file PRIVATE -Wl,--gc-sections)
+             ${src}/scenes/procedural_textures.cpp ${src}/scenes/shapes.cpp)
+target_link_libraries(fuzz_scene_file PRIVATE knurl_techniques)
