@@ -46,7 +46,8 @@ void CheckRefused(const std::string& command, const std::vector<BadFlag>& cases)
 
 }  // namespace
 
-TEST_CASE("every numeric render flag just outside its range is refused before rendering", "[cli]") {
+// Each knurl start costs about 0.3 s of CPU, so the cases come in groups of at most 12 (< 5 s).
+TEST_CASE("image size and thread flags outside their range are refused before rendering", "[cli]") {
   CheckRefused("render",
                {{"--width 16385", "--width"},  // kMaxViewportSize + 1, checked before allocating
                 {"--width 0", "--width"},
@@ -55,30 +56,43 @@ TEST_CASE("every numeric render flag just outside its range is refused before re
                 {"--width 12.5", "--width"},
                 {"--width many", "--width"},
                 {"--threads 257", "--threads"},
-                {"--fov 0.5", "--fov"},
+                {"--frame -1", "--frame"}});
+}
+
+TEST_CASE("camera and height flags outside their range, NaN or infinite are refused", "[cli]") {
+  CheckRefused("render",
+               {{"--fov 0.5", "--fov"},
                 {"--fov 179.5", "--fov"},
                 {"--fov nan", "--fov"},
                 {"--height-scale nan", "--height-scale"},
                 {"--height-bias inf", "--height-bias"},
-                {"--shadow-softness nan", "--shadow-softness"},
-                {"--dice-rate -inf", "--dice-rate"},
                 {"--height-scale 1.01", "--height-scale"},
                 {"--height-scale -0.01", "--height-scale"},
                 {"--height-bias -1.5", "--height-bias"},
-                {"--height-bias 1.5", "--height-bias"},
-                {"--min-layers 513", "--min-layers"},
+                {"--height-bias 1.5", "--height-bias"}});
+}
+
+TEST_CASE("search and shadow flags outside their range are refused", "[cli]") {
+  CheckRefused("render",
+               {{"--min-layers 513", "--min-layers"},
                 {"--max-layers 0", "--max-layers"},
                 {"--min-layers 64 --max-layers 8", "--max-layers", kValueError},
                 {"--refine-steps -1", "--refine-steps"},
                 {"--refine-steps 33", "--refine-steps"},
                 {"--shadow-softness -1", "--shadow-softness"},
+                {"--shadow-softness nan", "--shadow-softness"},
                 {"--shadow-softness 1001", "--shadow-softness"},
                 {"--shadow-map-size 63", "--shadow-map-size"},
                 {"--shadow-map-size 8193", "--shadow-map-size"},
-                {"--shadow-filter 5", "--shadow-filter"},
-                {"--dice-rate 0.2", "--dice-rate"},
-                {"--dice-rate 65", "--dice-rate"},
-                {"--frame -1", "--frame"}});
+                {"--shadow-filter 5", "--shadow-filter"}});
+}
+
+TEST_CASE("dicing and other commands' counts outside their range are refused", "[cli]") {
+  CheckRefused("render", {{"--dice-rate 0.2", "--dice-rate"},
+                          {"--dice-rate 65", "--dice-rate"},
+                          {"--dice-rate -inf", "--dice-rate"}});
+  CheckRefused("bench", {{"--frames 0", "--frames"}, {"--warmup -1", "--warmup"}});
+  CheckRefused("compare", {{"--columns 0", "--columns"}, {"--columns 17", "--columns"}});
 }
 
 TEST_CASE("every named-choice and vector flag with a wrong value is refused", "[cli]") {
@@ -92,8 +106,6 @@ TEST_CASE("every named-choice and vector flag with a wrong value is refused", "[
                 {"--camera-target 1,2,3,4", "--camera-target", kValueError},
                 {"--light-dir 0,0,0", "--light-dir", kValueError},
                 {"--light-dir 1,nan,0", "--light-dir", kValueError}});
-  CheckRefused("bench", {{"--frames 0", "--frames"}, {"--warmup -1", "--warmup"}});
-  CheckRefused("compare", {{"--columns 0", "--columns"}, {"--columns 17", "--columns"}});
 }
 
 TEST_CASE("a mesh without uvs given to a technique that needs them is one error naming both", "[cli]") {
