@@ -84,7 +84,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--threads", o.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256))->capture_default_str();
   c.add_option("--camera-eye", o.camera_eye, "camera position x,y,z");
   c.add_option("--camera-target", o.camera_target, "point the camera looks at x,y,z");
-  c.add_option("--fov", o.fov, "vertical field of view in degrees")->check(CLI::Range(1.0f, 179.0f));
+  c.add_option("--fov", o.fov, "vertical field of view in degrees")->check(FiniteRange(1.0f, 179.0f));
   c.add_option("--light-dir", o.light_dir, "direction towards the light x,y,z");
   c.add_option("--light", o.light_type, "light type: directional|point|spot (glTF KHR_lights_punctual)");
   c.add_option("--light-pos", o.light_pos, "point/spot light position x,y,z (default: along the light direction, "
@@ -92,11 +92,11 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--light-target", o.light_target, "point a spot light aims at x,y,z (default: the camera target)");
   c.add_option("--light-intensity", o.light_intensity,
                "point/spot intensity: colour x intensity / d^2 (default: d^2 to the camera target)")
-      ->check(CLI::Range(0.0f, 1e9f));
+      ->check(FiniteRange(0.0f, 1e9f));
   c.add_option("--light-range", o.light_range, "point/spot range, falloff to 0 there (0: unlimited)")
-      ->check(CLI::Range(0.0f, 1e9f));
-  c.add_option("--spot-inner", o.spot_inner, "spot inner cone half-angle in degrees")->check(CLI::Range(0.0f, 89.0f));
-  c.add_option("--spot-outer", o.spot_outer, "spot outer cone half-angle in degrees")->check(CLI::Range(0.0f, 89.0f));
+      ->check(FiniteRange(0.0f, 1e9f));
+  c.add_option("--spot-inner", o.spot_inner, "spot inner cone half-angle in degrees")->check(FiniteRange(0.0f, 89.0f));
+  c.add_option("--spot-outer", o.spot_outer, "spot outer cone half-angle in degrees")->check(FiniteRange(0.0f, 89.0f));
   c.add_option("--anisotropy", o.anisotropy, "anisotropic filtering of albedo and normal maps: max samples 1-16 "
                                              "(1: trilinear)")
       ->check(CLI::Range(1, 16));
@@ -111,12 +111,12 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--normal-format", o.normal_format, "normal map channels kept in memory: rgb (RGBA8, 4 bytes/texel)|rg (RG8, 2 bytes/texel, z rebuilt; tangent space only)");
   c.add_flag("--normal-green-down", o.normal_green_down, "normal map is DirectX-style (green = -Y)");
   c.add_option("--height-convention", o.height_convention, "height map meaning: height (bright = high)|depth");
-  c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(CLI::Range(0.0f, 1.0f));
-  c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(CLI::Range(-1.0f, 1.0f));
+  c.add_option("--height-scale", o.height_scale, "height of white, in UV units")->check(FiniteRange(0.0f, 1.0f));
+  c.add_option("--height-bias", o.height_bias, "parallax bias, in UV units")->check(FiniteRange(-1.0f, 1.0f));
   c.add_option("--displacement-bias", o.displacement_bias,
                "displacement (and reference): offset of height 0 along the normal, world units; 0 rises above "
                "the polygon, -scale sinks below it as the per-pixel searches assume")
-      ->check(CLI::Range(-1.0f, 1.0f));
+      ->check(FiniteRange(-1.0f, 1.0f));
   c.add_option("--min-layers", o.min_layers, "search layers head-on")->check(CLI::Range(1, 512));
   c.add_option("--max-layers", o.max_layers, "search layers at grazing angles")->check(CLI::Range(1, 512));
   c.add_option("--refine-steps", o.refine_steps, "relief binary refinement steps")->check(CLI::Range(0, 32));
@@ -124,7 +124,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--exact-step-cap", o.exact_step_cap, "relief-exact: traversal steps per ray before its fallback search")
       ->check(CLI::Range(1, 65536));
   c.add_option("--self-shadow", o.self_shadow, "height-field self-shadowing: none|hard|soft");
-  c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(CLI::Range(0.0f, 1000.0f));
+  c.add_option("--shadow-softness", o.shadow_softness, "soft self-shadow strength")->check(FiniteRange(0.0f, 1000.0f));
   c.add_flag("--discard-outside-uv", o.discard_outside_uv, "discard fragments whose offset UV leaves [0,1]");
   c.add_flag("--depth-out", o.depth_out, "relief/pom/steep/relief-exact write the depth of the found intersection");
   c.add_option("--shadows", o.shadows, "shadow map from the light: on|off (default: the scene's, off for built-ins)")
@@ -132,7 +132,7 @@ void AddSceneOptions(CLI::App& c, SceneOptions& o, const std::string& default_sc
   c.add_option("--shadow-map-size", o.shadow_map_size, "shadow map resolution (default 1024)")->check(CLI::Range(64, 8192));
   c.add_option("--shadow-filter", o.shadow_filter, "PCF radius in texels ((2r+1)^2 taps; default 1)")->check(CLI::Range(0, 4));
   c.add_option("--dice-rate", o.dice_rate, "displacement: target micro-triangle edge in pixels")
-      ->check(CLI::Range(0.25f, 64.0f));
+      ->check(FiniteRange(0.25f, 64.0f));
   c.add_option("--displacement-normals", o.displacement_normals,
                "displacement shading normals: normal-map (of the same height field; default)|surface (of the "
                "displaced micro-triangles, from the height gradient)");
