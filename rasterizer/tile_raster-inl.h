@@ -107,6 +107,10 @@ HWY_INLINE void ShadeBlock(const Functor& functor, const TileShadeJob& job, cons
     in.y = hn::Add(hn::Set(df, static_cast<float>(py) + 0.5f), lane_y);
     in.depth = hn::MulAdd(hn::Set(df, t.depth.dy), in.rel_y,
                           hn::MulAdd(hn::Set(df, t.depth.dx), in.rel_x, hn::Set(df, t.depth.c)));
+    // GL clamps window z to the depth range: the float plane of a hostile sliver (w from 1e-7 to
+    // 1e37 across it) can extrapolate far outside [0, 1] at a pixel centre, and such a fragment
+    // must neither vanish nor draw over everything.
+    in.depth = hn::Min(hn::Max(in.depth, hn::Zero(df)), hn::Set(df, 1.0f));
     float* depth_ptr = job.depth + block_offset + batch * n;
     const VF old_depth = hn::Load(df, depth_ptr);
     MF active = cover;

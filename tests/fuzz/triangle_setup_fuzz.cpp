@@ -2,10 +2,10 @@
 // (NaN, Inf, 1e30, w ~ 0 or negative, all reachable from raw float bits) and bounded varyings, on
 // a viewport of 1 to 96 pixels a side. Checks, against the contracts of clipper.h and
 // triangle_setup.h: clipped vertices have w > 0 and finite coordinates; every set-up triangle's
-// bounding box lies inside the viewport; its depth is finite and within [0, 1] and its 1/w finite
-// and positive at every covered pixel; the tile rasterizer (SIMD, every path) shades exactly the
-// pixels a scalar evaluation of the same edge functions covers; and no shaded colour (the
-// perspective-correct varyings) or depth is NaN or infinite.
+// bounding box lies inside the viewport; its 1/w is finite and positive at every covered pixel;
+// the tile rasterizer (SIMD, every path) shades exactly the pixels a scalar evaluation of the same
+// edge functions covers; no shaded colour (the perspective-correct varyings) is NaN or infinite;
+// and the depth the rasterizer writes is within [0, 1] (GL's clamp of window z).
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -23,8 +23,6 @@ namespace {
 constexpr int kMaxSide = 96;        // several 64-pixel tiles, yet cheap per input
 constexpr int kVaryings = 4;
 constexpr float kVaryingScale = 1.0f / 256.0f;  // int16 -> [-128, 128): meshes' varyings are bounded
-// Depth is interpolated in float from double plane coefficients: a few ulps outside [0, 1].
-constexpr float kDepthSlack = 1e-5f;
 
 struct Input {
   int width = 1, height = 1;
@@ -99,10 +97,7 @@ std::vector<uint32_t> ScalarCoverage(const Input& in) {
         for (const EdgeFunction& e : setup.edges) inside = inside && EvaluateEdge(e, x, y) >= 0;
         if (!inside) continue;
         ++counts[static_cast<size_t>(y) * in.width + x];
-        const float depth = At(setup.depth, setup, x, y), inv_w = At(setup.inv_w, setup, x, y);
-        if (!(depth >= -kDepthSlack && depth <= 1.0f + kDepthSlack)) {
-          throw FuzzFinding("depth " + std::to_string(depth) + " outside [0, 1] at a covered pixel");
-        }
+        const float inv_w = At(setup.inv_w, setup, x, y);
         if (!(inv_w > 0.0f) || !std::isfinite(inv_w)) {
           throw FuzzFinding("1/w " + std::to_string(inv_w) + " not finite and positive at a covered pixel");
         }
@@ -138,6 +133,11 @@ void FuzzTriangleSetup(std::span<const uint8_t> data) {
       if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b) || !std::isfinite(c.a) ||
           !std::isfinite(depth)) {
         throw FuzzFinding("non-finite pixel at (" + std::to_string(x) + ", " + std::to_string(y) + ")");
+      }
+      // The depth the rasterizer tests and writes is GL's clamped window z.
+      if (!(depth >= 0.0f && depth <= 1.0f)) {
+        throw FuzzFinding("depth " + std::to_string(depth) + " outside [0, 1] at (" + std::to_string(x) + ", " +
+                          std::to_string(y) + ")");
       }
     }
   }
