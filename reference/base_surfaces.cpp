@@ -44,12 +44,31 @@ std::optional<RayInterval> SphereRoots(const glm::vec3& o, const glm::vec3& d, c
   return RayInterval{(-half_b - root) / a, (-half_b + root) / a};
 }
 
+// The rotation of a model matrix that only rotates, scales uniformly and translates (the maps of
+// the sphere and the torus are defined in the object's axes); nullopt for any other matrix.
+std::optional<glm::mat3> RotationOf(const glm::mat4& model) {
+  const glm::mat3 linear(model);
+  const float scale = glm::length(linear[0]);
+  if (!(scale > 0.0f)) return std::nullopt;
+  for (int a = 0; a < 3; ++a) {
+    if (std::fabs(glm::length(linear[a]) - scale) > kShapeTolerance * scale) return std::nullopt;
+    if (std::fabs(glm::dot(linear[a], linear[(a + 1) % 3])) > kShapeTolerance * scale * scale)
+      return std::nullopt;
+  }
+  return linear / scale;
+}
+
+// |a - b| on a circle of circumference `period` (the uv seams: 0 and r_u are the same point).
+float WrappedGap(float a, float b, float period) {
+  const float d = std::fabs(a - b);
+  return std::min(d, std::fabs(d - period));
+}
+
 }  // namespace
 
 std::optional<PlanarPatch> PlanarPatch::Fit(const SurfaceVertices& vertices,
                                             std::span<const uint32_t> indices) {
-  const size_t n = vertices.positions.size();
-  if (n < 3 || indices.size() < 3) return std::nullopt;
+  if (vertices.positions.size() < 3 || indices.size() < 3) return std::nullopt;
   // The affine map from the triangle of largest uv area: [Tu Tv] = [e1 e2] [duv1 duv2]^-1.
   size_t best = 0;
   float best_area = 0.0f;
@@ -88,7 +107,7 @@ std::optional<PlanarPatch> PlanarPatch::Fit(const SurfaceVertices& vertices,
   p.dual_u_ = g[0][0] * p.tangent_u_ + g[1][0] * p.tangent_v_;
   p.dual_v_ = g[0][1] * p.tangent_u_ + g[1][1] * p.tangent_v_;
   const float size = glm::length(p.BasePoint(uv_max) - p.BasePoint(uv_min));
-  for (size_t i = 0; i < n; ++i) {
+  for (const uint32_t i : indices) {
     const glm::vec3 normal = glm::normalize(VaryingVec3(vertices, i, kVaryingNormal));
     if (glm::dot(normal, p.normal_) < 1.0f - kShapeTolerance)
       return std::nullopt;  // curved shading normals
@@ -98,6 +117,53 @@ std::optional<PlanarPatch> PlanarPatch::Fit(const SurfaceVertices& vertices,
   }
   if (glm::dot(glm::cross(p.tangent_u_, p.tangent_v_), p.normal_) == 0.0f) return std::nullopt;
   return p;
+}
+
+std::optional<std::vector<PlanarPatch>> PlanarPatch::FitPieces(
+    const SurfaceVertices& vertices, std::span<const uint32_t> indices) {
+  if (vertices.positions.empty()) return std::nullopt;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& p : vertices.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const float size = glm::length(hi - lo);
+  // A triangle's affine map position(uv) = origin + u Tu + v Tv; triangles of one piece share it.
+  struct Piece {
+    glm::vec3 origin, tangent_u, tangent_v;
+    std::vector<uint32_t> indices;
+  };
+  std::vector<Piece> pieces;
+  for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const uint32_t i0 = indices[t], i1 = indices[t + 1], i2 = indices[t + 2];
+    const glm::vec2 d1 = UvOf(vertices, i1) - UvOf(vertices, i0),
+                    d2 = UvOf(vertices, i2) - UvOf(vertices, i0);
+    const float uv_det = d1.x * d2.y - d2.x * d1.y;
+    if (uv_det == 0.0f) return std::nullopt;  // no affine map from a degenerate uv triangle
+    const glm::vec3 e1 = vertices.positions[i1] - vertices.positions[i0],
+                    e2 = vertices.positions[i2] - vertices.positions[i0];
+    const glm::mat2 inverse = glm::inverse(glm::mat2(d1, d2));
+    const glm::vec3 tu = e1 * inverse[0][0] + e2 * inverse[0][1],
+                    tv = e1 * inverse[1][0] + e2 * inverse[1][1];
+    const glm::vec2 uv0 = UvOf(vertices, i0);
+    const glm::vec3 origin = vertices.positions[i0] - uv0.x * tu - uv0.y * tv;
+    const auto same = [&](const Piece& p) {
+      return glm::length(p.origin - origin) + glm::length(p.tangent_u - tu) +
+                 glm::length(p.tangent_v - tv) <=
+             kShapeTolerance * size;
+    };
+    auto piece = std::find_if(pieces.begin(), pieces.end(), same);
+    if (piece == pieces.end()) {
+      if (pieces.size() == kMaxPieces) return std::nullopt;
+      piece = pieces.insert(pieces.end(), Piece{origin, tu, tv, {}});
+    }
+    piece->indices.insert(piece->indices.end(), {i0, i1, i2});
+  }
+  std::vector<PlanarPatch> patches;
+  for (const Piece& piece : pieces) {
+    auto patch = Fit(vertices, piece.indices);
+    if (!patch) return std::nullopt;
+    patches.push_back(*patch);
+  }
+  if (patches.empty()) return std::nullopt;
+  return patches;
 }
 
 RayInterval PlanarPatch::Clip(const glm::vec3& o, const glm::vec3& d, RayInterval t, float low,
@@ -121,16 +187,10 @@ float PlanarPatch::TexelsPerUnit(const glm::vec3&, const glm::vec3& d, glm::vec2
 std::optional<UvSphere> UvSphere::Fit(const SurfaceVertices& vertices, const glm::mat4& model) {
   const size_t n = vertices.positions.size();
   if (n < 4) return std::nullopt;
-  // Rotation and uniform scale only: the map is defined in the object's axes.
-  const glm::mat3 linear(model);
-  const float scale = glm::length(linear[0]);
-  for (int a = 0; a < 3; ++a) {
-    if (std::fabs(glm::length(linear[a]) - scale) > kShapeTolerance * scale) return std::nullopt;
-    if (std::fabs(glm::dot(linear[a], linear[(a + 1) % 3])) > kShapeTolerance * scale * scale)
-      return std::nullopt;
-  }
+  const auto rotation = RotationOf(model);
+  if (!rotation) return std::nullopt;
   UvSphere s;
-  s.rotation_ = linear / scale;
+  s.rotation_ = *rotation;
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const glm::vec3& p : vertices.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
   s.centre_ = 0.5f * (lo + hi);
@@ -166,8 +226,7 @@ std::optional<UvSphere> UvSphere::Fit(const SurfaceVertices& vertices, const glm
     if (axial.x * axial.x + axial.z * axial.z < kShapeTolerance)
       continue;  // a pole: every u is right
     // On the seam the mesh may say 0 or r_u for the same point.
-    const float du = std::fabs(uv.x - fitted.x);
-    if (std::min(du, std::fabs(du - s.repeats_.x)) > kUvTolerance * s.repeats_.x)
+    if (WrappedGap(uv.x, fitted.x, s.repeats_.x) > kUvTolerance * s.repeats_.x)
       return std::nullopt;
   }
   return s;
@@ -217,6 +276,114 @@ glm::vec3 UvSphere::BaseNormal(glm::vec2 uv) const {
               phi = kTwoPi * uv.x / repeats_.x;
   return rotation_ * glm::vec3(std::sin(theta) * std::sin(phi), std::cos(theta),
                                std::sin(theta) * std::cos(phi));
+}
+
+std::optional<UvTorus> UvTorus::Fit(const SurfaceVertices& vertices, const glm::mat4& model) {
+  const size_t n = vertices.positions.size();
+  if (n < 9) return std::nullopt;  // 3 x 3, the coarsest grid that spans a torus
+  const auto rotation = RotationOf(model);
+  if (!rotation) return std::nullopt;
+  UvTorus s;
+  s.rotation_ = *rotation;
+  s.centre_ = glm::vec3(model[3]);
+  // Each vertex is centre + R ring + r normal (ring: the unit direction from the axis): R and r by
+  // least squares over all vertices (the 2 x 2 normal equations; ring and normal are unit).
+  const glm::vec3 axis = s.rotation_[1];
+  const auto ring_of = [&](const glm::vec3& p) {
+    const glm::vec3 q = p - s.centre_;
+    const glm::vec3 radial = q - glm::dot(q, axis) * axis;
+    const float length = glm::length(radial);
+    return length > 0.0f ? radial / length : glm::vec3(0.0f);
+  };
+  double cos_sum = 0.0, q_ring = 0.0, q_normal = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::vec3 q = vertices.positions[i] - s.centre_, ring = ring_of(vertices.positions[i]);
+    const glm::vec3 normal = glm::normalize(VaryingVec3(vertices, i, kVaryingNormal));
+    cos_sum += glm::dot(ring, normal);
+    q_ring += glm::dot(q, ring);
+    q_normal += glm::dot(q, normal);
+  }
+  const double count = static_cast<double>(n), det = count * count - cos_sum * cos_sum;
+  if (!(det > 1e-6 * count * count)) return std::nullopt;  // all normals the same way: no tube
+  s.major_ = static_cast<float>((count * q_ring - cos_sum * q_normal) / det);
+  s.minor_ = static_cast<float>((count * q_normal - cos_sum * q_ring) / det);
+  if (!(s.minor_ > 0.0f && s.major_ > s.minor_)) return std::nullopt;  // a ring torus only
+  // Repeats from one vertex away from both seams, then every vertex must agree.
+  UvTorus unit_map = s;
+  unit_map.repeats_ = glm::vec2(1.0f);
+  s.repeats_ = glm::vec2(0.0f);
+  for (size_t i = 0; i < n && (s.repeats_.x == 0.0f || s.repeats_.y == 0.0f); ++i) {
+    const glm::vec2 unit = unit_map.Locate(vertices.positions[i]).uv, uv = UvOf(vertices, i);
+    if (s.repeats_.x == 0.0f && unit.x > 0.1f && unit.x < 0.9f) s.repeats_.x = uv.x / unit.x;
+    if (s.repeats_.y == 0.0f && unit.y > 0.1f && unit.y < 0.9f) s.repeats_.y = uv.y / unit.y;
+  }
+  if (!(s.repeats_.x > 0.0f && s.repeats_.y > 0.0f)) return std::nullopt;
+  const float size = s.major_ + s.minor_;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::vec3 p = vertices.positions[i], ring = ring_of(p);
+    const glm::vec3 tube = glm::normalize(p - (s.centre_ + s.major_ * ring));
+    if (glm::length(p - (s.centre_ + s.major_ * ring + s.minor_ * tube)) > kShapeTolerance * size)
+      return std::nullopt;
+    if (glm::dot(tube, glm::normalize(VaryingVec3(vertices, i, kVaryingNormal))) <
+        1.0f - kShapeTolerance) {
+      return std::nullopt;
+    }
+    const glm::vec2 uv = UvOf(vertices, i), fitted = s.Locate(p).uv;
+    if (WrappedGap(uv.x, fitted.x, s.repeats_.x) > kUvTolerance * s.repeats_.x ||
+        WrappedGap(uv.y, fitted.y, s.repeats_.y) > kUvTolerance * s.repeats_.y) {
+      return std::nullopt;
+    }
+  }
+  return s;
+}
+
+RayInterval UvTorus::Clip(const glm::vec3& o, const glm::vec3& d, RayInterval t, float,
+                          float high) const {
+  const float outer = minor_ + high;
+  if (!(outer > 0.0f)) return {1.0f, 0.0f};
+  const auto ball = SphereRoots(o, d, centre_, major_ + outer);
+  if (!ball) return {1.0f, 0.0f};
+  t = {std::max(t.t0, ball->t0), std::min(t.t1, ball->t1)};
+  const glm::vec3 axis = rotation_[1];
+  return ClipLinear(glm::dot(o - centre_, axis), glm::dot(d, axis), -outer, outer, t);
+}
+
+HeightAndUv UvTorus::Locate(const glm::vec3& p) const {
+  const glm::vec3 q = glm::transpose(rotation_) * (p - centre_);
+  const float ring = std::sqrt(q.x * q.x + q.z * q.z), across = ring - major_;
+  float phi = std::atan2(q.x, q.z);
+  if (phi < 0.0f) phi += kTwoPi;
+  float theta = std::atan2(q.y, across);
+  if (theta < 0.0f) theta += kTwoPi;
+  return {std::sqrt(across * across + q.y * q.y) - minor_,
+          {repeats_.x * phi / kTwoPi, repeats_.y * theta / kTwoPi}};
+}
+
+float UvTorus::TexelsPerUnit(const glm::vec3& p, const glm::vec3& d, glm::vec2 texels) const {
+  const glm::vec3 q = glm::transpose(rotation_) * (p - centre_), e = glm::transpose(rotation_) * d;
+  // Squared distances to the axis and to the core circle, floored so that on either (where phi or
+  // theta is undefined) the rate stays finite; there the march skips by the distance bound anyway.
+  const float floor2 = 1e-6f * major_ * major_;
+  const float ring2 = std::max(q.x * q.x + q.z * q.z, floor2), ring = std::sqrt(ring2);
+  const float across = ring - major_;
+  const float tube2 = std::max(across * across + q.y * q.y, floor2);
+  const float dphi = (q.z * e.x - q.x * e.z) / ring2;
+  const float dacross = (q.x * e.x + q.z * e.z) / ring;
+  const float dtheta = (across * e.y - q.y * dacross) / tube2;
+  return std::max(std::fabs(dphi) * repeats_.x / kTwoPi * texels.x,
+                  std::fabs(dtheta) * repeats_.y / kTwoPi * texels.y);
+}
+
+glm::vec3 UvTorus::BasePoint(glm::vec2 uv) const {
+  const float phi = kTwoPi * uv.x / repeats_.x;
+  return centre_ + rotation_ * (major_ * glm::vec3(std::sin(phi), 0.0f, std::cos(phi))) +
+         minor_ * BaseNormal(uv);
+}
+
+glm::vec3 UvTorus::BaseNormal(glm::vec2 uv) const {
+  const float phi = kTwoPi * uv.x / repeats_.x, theta = kTwoPi * uv.y / repeats_.y;
+  const glm::vec3 ring(std::sin(phi), 0.0f, std::cos(phi));
+  return rotation_ * (ring * std::cos(theta) + glm::vec3(0.0f, std::sin(theta), 0.0f));
 }
 
 }  // namespace knurl

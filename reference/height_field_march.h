@@ -1,11 +1,13 @@
 // Exact ray casting of a displaced height field S(uv) = B(uv) + N(uv) (h(uv) scale + bias) over a
 // base surface (base_surfaces.h). Along the ray the signed gap f(t) = height above the base -
 // (h(uv(t)) scale + bias) is positive above the surface and negative inside it. The ray is walked
-// in fine steps — each moving uv by at most `step_texels` level-0 texels, so no bump wider than
-// that is stepped over — from where it enters the displacement shell to where it leaves it; the
-// first step where f changes from positive to negative (entering the surface from outside, i.e. a
-// front face) brackets the hit, and bisection narrows the bracket to float precision (root
-// refinement).
+// from where it enters the displacement shell to where it leaves it in fine steps — each moving uv
+// by at most `step_texels` level-0 texels, so no bump wider than that is stepped over, and none
+// longer than the base surface allows (MaxStep) — except where the ray is outside the shell
+// [lowest, highest offset]: there it skips as far as the height's distance bound proves the gap
+// keeps its sign. The first step where f changes from positive to negative (entering the surface
+// from outside, i.e. a front face) brackets the hit, and bisection narrows the bracket to float
+// precision (root refinement).
 #pragma once
 
 #include <algorithm>
@@ -54,17 +56,21 @@ std::optional<MarchHit> MarchHeightField(const Surface& surface, const Displacem
   if (!(t.t0 < t.t1)) return std::nullopt;
   const glm::vec2 texels(static_cast<float>(displacement.height->Width()),
                          static_cast<float>(displacement.height->Height()));
+  float height = 0.0f;  // above the base at the last point the gap was taken
   const auto gap = [&](float s, glm::vec2& uv) {
     const HeightAndUv at = surface.Locate(o + s * d);
-    uv = at.uv;
+    uv = at.uv, height = at.height;
     return at.height - displacement.Offset(at.uv);
   };
   const float min_step = (t.t1 - t.t0) / kMaxMarchSteps;
+  const float inverse_speed = 1.0f / glm::length(d);  // the distance bound is per unit of length
   glm::vec2 uv;
   float t_prev = t.t0, f_prev = gap(t_prev, uv);
   while (t_prev < t.t1) {
     const float rate = surface.TexelsPerUnit(o + t_prev * d, d, texels);
-    const float step = rate > 0.0f ? std::max(step_texels / rate, min_step) : t.t1 - t_prev;
+    const float outside = std::max(height - (high + pad), (low - pad) - height) * inverse_speed;
+    const float texel_step = rate > 0.0f ? std::max(step_texels / rate, min_step) : t.t1 - t_prev;
+    const float step = std::max(std::min(texel_step, surface.MaxStep()), outside);
     const float t_next = std::min(t_prev + step, t.t1);
     const float f_next = gap(t_next, uv);
     if (f_prev > 0.0f && f_next <= 0.0f) {

@@ -89,7 +89,8 @@ std::optional<MeshHit> IntersectPlainMesh(const PlainMesh& m, const glm::vec3& o
 }
 
 struct TracedObject {
-  std::variant<PlanarPatch, UvSphere, PlainMesh> shape;
+  // Planar pieces are traced as their union: the nearest hit of any.
+  std::variant<std::vector<PlanarPatch>, UvSphere, UvTorus, PlainMesh> shape;
   std::shared_ptr<const HeightField> height;  // shared: `displacement` points into it
   Displacement displacement{};
   const Texture* albedo = nullptr;
@@ -132,20 +133,25 @@ class Tracer {
     std::optional<SurfaceHit> best;
     for (size_t i = 0; i < objects_.size(); ++i) {
       const TracedObject& obj = objects_[i];
-      const RayInterval range{0.0f, best ? best->t : t_far};
+      const auto range = [&] { return RayInterval{0.0f, best ? best->t : t_far}; };
+      const auto march = [&](const auto& surface) {
+        if (const auto hit = MarchHeightField(surface, obj.displacement, o, d, range(),
+                                              settings_.step_texels)) {
+          best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv,
+                            DisplacedNormal(surface, obj.displacement, hit->uv)};
+        }
+      };
       std::visit(
           [&](const auto& shape) {
             using Shape = std::decay_t<decltype(shape)>;
             if constexpr (std::is_same_v<Shape, PlainMesh>) {
-              if (const auto hit = IntersectPlainMesh(shape, o, d, range)) {
+              if (const auto hit = IntersectPlainMesh(shape, o, d, range())) {
                 best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv, hit->normal};
               }
+            } else if constexpr (std::is_same_v<Shape, std::vector<PlanarPatch>>) {
+              for (const PlanarPatch& patch : shape) march(patch);
             } else {
-              if (const auto hit = MarchHeightField(shape, obj.displacement, o, d, range,
-                                                    settings_.step_texels)) {
-                best = SurfaceHit{hit->t, static_cast<int>(i), hit->uv,
-                                  DisplacedNormal(shape, obj.displacement, hit->uv)};
-              }
+              march(shape);
             }
           },
           obj.shape);
@@ -207,15 +213,17 @@ class Tracer {
       throw std::invalid_argument(what + " has no height map to displace");
     if (!object.mesh->HasUvs())
       throw std::invalid_argument(what + ": mesh '" + object.mesh->name + "' has no uvs");
-    if (auto plane = PlanarPatch::Fit(vertices, object.mesh->indices)) {
-      t.shape = *plane;
+    if (auto patches = PlanarPatch::FitPieces(vertices, object.mesh->indices)) {
+      t.shape = std::move(*patches);
     } else if (auto sphere = UvSphere::Fit(vertices, object.model)) {
       t.shape = *sphere;
+    } else if (auto torus = UvTorus::Fit(vertices, object.model)) {
+      t.shape = *torus;
     } else {
       throw std::invalid_argument(
           what + ": mesh '" + object.mesh->name +
-          "' is neither a planar patch covering its uv rectangle nor a UV sphere, the two shapes "
-          "the reference displaces (cube, torus and mirrored-quad are neither)");
+          "' is neither planar patches each covering its uv rectangle nor a UV sphere nor a torus, "
+          "the shapes the reference displaces");
     }
     t.height = std::make_shared<HeightField>(*object.material.height,
                                              object.material.params.height_convention);

@@ -9,10 +9,10 @@
 // textures: the supersampling is the filter); the AOVs (depth, normal, uv) and the per-pixel uv and
 // object index come from the ray through the pixel centre, as the rasterizer evaluates them.
 //
-// Supported objects: displaced planar patches and UV spheres (base_surfaces.h), and objects that
-// the scene draws with `texture` (plain, undisplaced meshes such as cobblestone-floor's box, traced
-// as triangles). Anything else — cube, torus, mirrored-quad, loaded meshes — is refused with an
-// std::invalid_argument naming the object. No shadow map and no height-field self-shadowing.
+// Supported objects: displaced planar patches (one or several per object, traced as their union),
+// UV spheres and tori (base_surfaces.h), and objects that the scene draws with `texture` (plain,
+// undisplaced meshes such as cobblestone-floor's box, traced as triangles). Anything else — loaded
+// curved meshes — is refused with an std::invalid_argument naming the object. No shadow map and no height-field self-shadowing.
 #pragma once
 
 #include <functional>

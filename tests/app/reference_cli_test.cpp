@@ -54,6 +54,16 @@ std::string SmallScene(const std::string& dir, const std::string& shape) {
   return path;
 }
 
+// A loaded mesh the reference cannot displace: a sheet folded along its diagonal, whose two
+// triangles each cover only half of their uv square (no planar patch), and no sphere or torus.
+std::string FoldedSheet(const std::string& dir) {
+  const std::string path = dir + "/folded.obj";
+  std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0.5\nv -1 1 0\n"
+                         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                         "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("compare --reference measures techniques against the reference", "[cli][reference]") {
@@ -104,12 +114,24 @@ TEST_CASE("reference writes its image and its uv AOV", "[cli][reference]") {
   }
 }
 
+TEST_CASE("reference renders the torus, the cube and mirrored-quad", "[cli][reference]") {
+  const std::string dir = CleanDir("reference-cli-shapes");
+  for (const char* shape : {"torus", "cube", "mirrored-quad"}) {
+    const std::string out = dir + "/" + std::string(shape) + ".png";
+    const KnurlRun r = RunKnurl("reference --scene " + SmallScene(dir, shape) +
+                                " --width 48 --height 32 --samples 1 --aov uv -o " + out);
+    INFO(shape << ": " << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(std::filesystem::exists(out));
+  }
+}
+
 TEST_CASE("reference input it cannot trace is one error line", "[cli][reference]") {
   const std::string dir = CleanDir("reference-cli-errors");
-  const std::string sphere = SmallScene(dir, "sphere"), torus = SmallScene(dir, "torus");
+  const std::string sphere = SmallScene(dir, "sphere");
   // One error line naming what is wrong, and no image.
   const std::pair<std::string, std::string> bad[] = {
-      {"reference --scene " + torus, "object 'objects[0]'"},
+      {"reference --scene " + sphere + " --mesh " + FoldedSheet(dir), "neither planar patches"},
       {"reference --scene " + sphere + " --shadows on", "no shadows"},
       {"reference --scene " + sphere + " --samples 0", "--samples"},
       {"compare --scene " + sphere + " --csv-file x.csv", "--reference"}};
