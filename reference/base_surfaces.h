@@ -1,15 +1,15 @@
 // The base surfaces the reference displaces, fitted to a scene object's world-space mesh: planar
 // patches, each with an affine uv map over a uv rectangle (one: quad, bench-wall, brick-wall,
-// cobblestone-floor; several: cube, mirrored-quad), and a sphere with the UV-sphere map of scenes/shapes.h and bench-spec 4.3 (u
-// = r_u phi / 2pi, v = r_v (1 - theta / pi); sphere, bench-sphere, stone-sphere), and a torus with
-// the map of MakeTorus (u = r_u phi / 2pi around the axis, v = r_v theta / 2pi around the tube;
-// torus). Each answers what
-// the ray marcher asks: which stretch of a ray lies in the displacement shell over the domain, a
-// point's height above the base and the uv below it, how fast uv moves along the ray, and the base
-// point and normal at a uv. The sphere is the exact sphere the mesh approximates (the mesh's chords
-// sag by < 0.1% of the radius on the built-in spheres), and so is the torus. Every height that
-// Locate returns is a distance bound — it changes by at most the distance moved (1-Lipschitz) — so
-// the march may skip the part of a ray that is farther from the shell than that.
+// cobblestone-floor; several: cube, mirrored-quad); a sphere with the UV-sphere map of
+// scenes/shapes.h and bench-spec 4.3 (u = r_u phi / 2pi, v = r_v (1 - theta / pi); sphere,
+// bench-sphere, stone-sphere); and a torus with the map of MakeTorus (u = r_u phi / 2pi around the
+// axis, v = r_v theta / 2pi around the tube; torus). Each answers what the ray marcher asks: which
+// stretch of a ray lies in the displacement shell over the domain, a point's height above the base
+// and the uv below it, how fast uv moves along the ray, the longest step the base's bend allows,
+// and the base point and normal at a uv. The sphere and the torus are the exact shapes the mesh
+// approximates (the mesh's chords sag by < 0.1% of the radius on the built-in spheres). Every
+// height that Locate returns is a distance bound — it changes by at most the distance moved
+// (1-Lipschitz) — so the march may skip the part of a ray that is farther from the shell than that.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -55,7 +55,7 @@ class PlanarPatch {
     return origin_ + uv.x * tangent_u_ + uv.y * tangent_v_;
   }
   glm::vec3 BaseNormal(glm::vec2) const { return normal_; }
-  // The longest march step the shape allows: Clip is the shell itself, so any.
+  // The longest march step the shape allows: flat, so the texel bound is enough.
   float MaxStep() const { return std::numeric_limits<float>::infinity(); }
 
  private:
@@ -77,8 +77,10 @@ class UvSphere {
   float TexelsPerUnit(const glm::vec3& p, const glm::vec3& d, glm::vec2 texels) const;
   glm::vec3 BasePoint(glm::vec2 uv) const { return centre_ + radius_ * BaseNormal(uv); }
   glm::vec3 BaseNormal(glm::vec2 uv) const;
-  // Clip ends at the shell's inner sphere, where a crossing has been bracketed: any step.
-  float MaxStep() const { return std::numeric_limits<float>::infinity(); }
+  // A step bounded only by texels (few on a small map) could cut through the curved shell and
+  // out again: steps of r / 64 miss only a cut shallower than (r / 128)^2 / 2r = r / 32768 (chord
+  // 2 sqrt(2 r depth)), a grazing ray.
+  float MaxStep() const { return radius_ / 64.0f; }
 
  private:
   glm::vec3 centre_;
@@ -103,9 +105,7 @@ class UvTorus {
   float TexelsPerUnit(const glm::vec3& p, const glm::vec3& d, glm::vec2 texels) const;
   glm::vec3 BasePoint(glm::vec2 uv) const;
   glm::vec3 BaseNormal(glm::vec2 uv) const;
-  // Clip is wider than the shell, so a step bounded only by texels (few on a small map) could cross
-  // the shell where the ray cuts through the tube's rim and out again. Steps of r / 64 miss only a
-  // cut shallower than (r / 128)^2 / 2r = r / 32768 (chord 2 sqrt(2 r depth)): a grazing ray.
+  // As the sphere's, with the tube's radius r (Clip is wider than the shell, too).
   float MaxStep() const { return minor_ / 64.0f; }
 
  private:
