@@ -47,11 +47,24 @@ struct ChunkRef {
 
 }  // namespace
 
-// A tile's colour and depth, for frames resolved tile by tile: stays in the core's L2.
+// A tile's colour and depth, for frames resolved tile by tile: stays in the core's L2. It remembers
+// the clear it holds while no triangle has touched it since, so the empty tiles of a frame (most of
+// them, around a small object) are not cleared again.
 struct ScratchTile {
   ScratchTile()
       : color(hwy::AllocateAligned<float>(4 * kPixelsPerTile)), depth(hwy::AllocateAligned<float>(kPixelsPerTile)) {}
+  // A flat clear is the same in every tile; a gradient only in tiles of the same rows and frame.
+  bool Holds(const ClearColor& clear, int tile_y0, int frame_height) const {
+    return holds_clear && clear.top == held.top && clear.bottom == held.bottom &&
+           (clear.top == clear.bottom || (tile_y0 == held_y0 && frame_height == held_height));
+  }
+  void Remember(const ClearColor& clear, int tile_y0, int frame_height) {
+    holds_clear = true, held = clear, held_y0 = tile_y0, held_height = frame_height;
+  }
   hwy::AlignedFreeUniquePtr<float[]> color, depth;
+  bool holds_clear = false;
+  ClearColor held{glm::vec4(0.0f)};
+  int held_y0 = 0, held_height = 0;
 };
 
 struct Renderer::Impl {
@@ -150,11 +163,14 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
             for (int tile = range.begin(); tile != range.end(); ++tile) {
               TileShadeJob job;
               const int tile_y0 = (tile / target.TilesX()) * kTileSize;
-              if (use_scratch) {
-                ScratchTile& scratch = impl_->scratch.local();
-                job.color = scratch.color.get();
-                job.depth = scratch.depth.get();
-                ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
+              ScratchTile* scratch = use_scratch ? &impl_->scratch.local() : nullptr;
+              if (scratch) {
+                job.color = scratch->color.get();
+                job.depth = scratch->depth.get();
+                if (!scratch->Holds(clear, tile_y0, target.Height())) {
+                  ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
+                }
+                scratch->Remember(clear, tile_y0, target.Height());
               } else {
                 job.color = target.TileColor(tile);
                 job.depth = target.TileDepth(tile);
@@ -169,6 +185,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                 const Binner& binner = *impl_->binners[i - first];
                 const auto& list = binner.TileList(tile);
                 if (list.empty()) continue;
+                if (scratch) scratch->holds_clear = false;  // shaded from here on
                 const DrawCommand& draw = draws[chunks[i].draw];
                 job.params = draw.params;
                 job.arena = binner.Arena();
