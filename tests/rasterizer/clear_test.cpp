@@ -6,6 +6,8 @@
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
+#include "tests/rasterizer/raster_test_util.h"
+#include "tests/rasterizer/test_functors.h"
 
 namespace knurl {
 namespace {
@@ -31,6 +33,47 @@ TEST_CASE("a gradient clear is linear in the row from the top colour to the bott
   renderer.RenderFrame(frame, glm::vec4(0.3f, 0.4f, 0.5f, 1.0f), std::vector<DrawCommand>{});
   CHECK(frame.ColorAt(0, 0) == glm::vec4(0.3f, 0.4f, 0.5f, 1.0f));
   CHECK(frame.ColorAt(149, 129) == glm::vec4(0.3f, 0.4f, 0.5f, 1.0f));
+}
+
+TEST_CASE("frames resolved tile by tile show each frame's own clear, whatever the last frame drew",
+          "[renderer][clear]") {
+  // The per-thread scratch tiles skip clearing when they still hold the clear: a frame after one
+  // with a triangle, another clear colour, or a gradient must not see stale pixels.
+  Renderer renderer(2);
+  FrameBuffer frame(200, 150);
+  // A triangle over the top-left corner (NDC), drawn in white.
+  std::vector<ClipVertex> corner(3);
+  corner[0].clip = {-1.0f, 1.0f, 0.0f, 1.0f}, corner[1].clip = {-1.0f, -0.2f, 0.0f, 1.0f};
+  corner[2].clip = {0.2f, 1.0f, 0.0f, 1.0f};
+  test::TriangleListSource triangle(corner, 0);
+  test::ConstantColorParams white{glm::vec4(1.0f)};
+  std::vector<DrawCommand> draws = {{&triangle, test::ConstantColorShader(), &white, {}}};
+  std::vector<glm::vec4> seen(static_cast<size_t>(frame.Width()) * frame.Height());
+  const Renderer::TileDone keep = [&](int tile, const float* color, const float*) {
+    const TileRect r = frame.TileRectOf(tile);
+    for (int y = r.y0; y < r.y0 + r.height; ++y) {
+      for (int x = r.x0; x < r.x0 + r.width; ++x) {
+        const int o = SwizzledPixelOffset(x - r.x0, y - r.y0);
+        seen[static_cast<size_t>(y) * frame.Width() + x] = {color[o], color[kPixelsPerTile + o],
+                                                             color[2 * kPixelsPerTile + o], color[3 * kPixelsPerTile + o]};
+      }
+    }
+  };
+  const glm::vec4 red(1, 0, 0, 1), blue(0, 0, 1, 1);
+  auto pixel = [&](int x, int y) { return seen[static_cast<size_t>(y) * frame.Width() + x]; };
+  renderer.RenderFrame(frame, red, draws, OutputChannel::kColor, keep);
+  CHECK(pixel(2, 2) == glm::vec4(1.0f));
+  CHECK(pixel(199, 149) == red);
+  renderer.RenderFrame(frame, red, std::vector<DrawCommand>{}, OutputChannel::kColor, keep);
+  CHECK(pixel(2, 2) == red);  // the white is gone
+  renderer.RenderFrame(frame, blue, std::vector<DrawCommand>{}, OutputChannel::kColor, keep);
+  CHECK(pixel(2, 2) == blue);
+  CHECK(pixel(199, 149) == blue);
+  renderer.RenderFrame(frame, ClearColor(red, blue), std::vector<DrawCommand>{}, OutputChannel::kColor, keep);
+  const glm::vec4 row_0 = red + (blue - red) * (0.5f / frame.Height());
+  const glm::vec4 row_149 = red + (blue - red) * (149.5f / frame.Height());
+  CHECK(glm::length(pixel(5, 0) - row_0) < 1e-6f);
+  CHECK(glm::length(pixel(5, 149) - row_149) < 1e-6f);
 }
 
 }  // namespace
