@@ -25,6 +25,7 @@
 #include "techniques/texture_view.h"
 #include "tests/rasterizer/test_functors.h"
 #include "tests/techniques/height_search_kernels.h"
+#include "tests/for_each_target.h"
 
 namespace knurl::test {
 namespace {
@@ -37,22 +38,6 @@ constexpr float kScale = 0.1f;  // height scale of every search test
 // the SIMD sin is a few ulp off std::sin.
 constexpr double kDepthEps = 2e-5;
 constexpr double kUvEps = 2e-5;
-
-// Runs `body` once per runnable target, restoring Highway's own choice afterwards (also when an
-// assertion throws).
-template <class Body>
-void ForEachTarget(Body body) {
-  struct Restore {
-    ~Restore() { hwy::SetSupportedTargetsForTest(0); }
-  } restore;
-  const std::vector<int64_t> targets = RunnableTargets();
-  REQUIRE(!targets.empty());
-  for (const int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    INFO("target " << TargetName(target));
-    body();
-  }
-}
 
 // The ray through ViewRay r: uv(s) = uv0 - s g.
 struct RayPath {

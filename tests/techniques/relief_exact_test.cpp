@@ -14,23 +14,10 @@
 #include "tests/rasterizer/test_functors.h"
 #include "tests/techniques/height_field_exact_reference.h"
 #include "tests/techniques/relief_exact_kernels.h"
+#include "tests/for_each_target.h"
 
 namespace knurl::test {
 namespace {
-
-template <class Body>
-void ForEachTarget(Body body) {
-  struct Restore {
-    ~Restore() { hwy::SetSupportedTargetsForTest(0); }
-  } restore;
-  const std::vector<int64_t> targets = RunnableTargets();
-  REQUIRE(!targets.empty());
-  for (const int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    INFO("target " << TargetName(target));
-    body();
-  }
-}
 
 // Smooth bumps plus per-texel noise, odd sizes (partial coarse cells): every cell differs.
 Texture BumpyTexture(int width, int height, uint32_t seed, double noise) {

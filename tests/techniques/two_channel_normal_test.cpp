@@ -22,23 +22,12 @@
 #include "tests/rasterizer/test_functors.h"
 #include "tests/techniques/surface_images.h"
 #include "tests/techniques/two_channel_kernels.h"
+#include "tests/for_each_target.h"
 
 namespace knurl {
 namespace {
 
-template <class Body>
-void ForEachTarget(Body body) {
-  struct Restore {
-    ~Restore() { hwy::SetSupportedTargetsForTest(0); }
-  } restore;
-  const std::vector<int64_t> targets = test::RunnableTargets();
-  REQUIRE(!targets.empty());
-  for (const int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    INFO("target " << test::TargetName(target));
-    body();
-  }
-}
+using test::ForEachTarget;
 
 // width x height random bytes in all four channels (seeded), with the mip chain down to 1 x 1.
 Texture RandomRgba(int width, int height, uint32_t seed, WrapMode wrap) {
