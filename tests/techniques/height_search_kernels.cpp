@@ -125,13 +125,6 @@ HWY_INLINE void StoreRgba(const kn::Rgba& c, size_t first, std::vector<glm::vec4
   StoreLanes(c.a, first, out, [](glm::vec4& p, float x) { p.a = x; });
 }
 
-HWY_INLINE VF LoadU(const std::vector<glm::vec2>& uv, size_t first) {
-  return LoadLanes(uv, first, [](const glm::vec2& p) { return p.x; });
-}
-HWY_INLINE VF LoadV(const std::vector<glm::vec2>& uv, size_t first) {
-  return LoadLanes(uv, first, [](const glm::vec2& p) { return p.y; });
-}
-
 std::vector<glm::vec4> Bilinear(const TextureView& texture, const std::vector<int>& levels,
                                 const std::vector<glm::vec2>& uv) {
   const DF df;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/glm.hpp>
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
@@ -41,6 +42,14 @@ HWY_INLINE knurl::HWY_NAMESPACE::VI LoadLevels(const std::vector<int>& levels, s
   alignas(64) int32_t lanes[kMaxLanes];
   for (size_t j = 0; j < hwy::HWY_NAMESPACE::Lanes(di); ++j) lanes[j] = levels[std::min(first + j, levels.size() - 1)];
   return hwy::HWY_NAMESPACE::Load(di, lanes);
+}
+
+// The u (x) and v (y) of uv[first + j] in lane j.
+HWY_INLINE knurl::HWY_NAMESPACE::VF LoadU(const std::vector<glm::vec2>& uv, size_t first) {
+  return LoadLanes(uv, first, [](const glm::vec2& p) { return p.x; });
+}
+HWY_INLINE knurl::HWY_NAMESPACE::VF LoadV(const std::vector<glm::vec2>& uv, size_t first) {
+  return LoadLanes(uv, first, [](const glm::vec2& p) { return p.y; });
 }
 
 // Hands the valid lanes of `value` to put(out[first + j], lane j).

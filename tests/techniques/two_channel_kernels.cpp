@@ -32,18 +32,11 @@ HWY_INLINE void StoreRg(const kn::Rg& c, size_t first, std::vector<glm::vec2>& o
   StoreLanes(c.g, first, out, [](glm::vec2& p, float x) { p.y = x; });
 }
 
-HWY_INLINE VF LoadX(const std::vector<glm::vec2>& p, size_t first) {
-  return LoadLanes(p, first, [](const glm::vec2& q) { return q.x; });
-}
-HWY_INLINE VF LoadY(const std::vector<glm::vec2>& p, size_t first) {
-  return LoadLanes(p, first, [](const glm::vec2& q) { return q.y; });
-}
-
 std::vector<glm::vec2> RgBilinear(const TextureView& texture, const std::vector<int>& levels,
                                   const std::vector<glm::vec2>& uv) {
   std::vector<glm::vec2> out(uv.size());
   for (size_t i = 0; i < uv.size(); i += hn::Lanes(DF())) {
-    StoreRg(kn::SampleRgBilinear(texture, LoadLevels(levels, i), LoadX(uv, i), LoadY(uv, i)), i, out);
+    StoreRg(kn::SampleRgBilinear(texture, LoadLevels(levels, i), LoadU(uv, i), LoadV(uv, i)), i, out);
   }
   return out;
 }
@@ -53,7 +46,7 @@ std::vector<glm::vec2> RgTrilinear(const TextureView& texture, const std::vector
   std::vector<glm::vec2> out(uv.size());
   for (size_t i = 0; i < uv.size(); i += hn::Lanes(DF())) {
     const VF lod = LoadLanes(lods, i, [](float x) { return x; });
-    StoreRg(kn::SampleRgTrilinear(texture, LoadX(uv, i), LoadY(uv, i), lod), i, out);
+    StoreRg(kn::SampleRgTrilinear(texture, LoadU(uv, i), LoadV(uv, i), lod), i, out);
   }
   return out;
 }
@@ -63,7 +56,7 @@ std::vector<glm::vec3> DecodeRg(const std::vector<glm::vec2>& rg, bool green_dow
   params.normal_green_down = green_down;
   std::vector<glm::vec3> out(rg.size());
   for (size_t i = 0; i < rg.size(); i += hn::Lanes(DF())) {
-    const kn::Vec3 n = kn::DecodeNormalRg(params, kn::Rg{LoadX(rg, i), LoadY(rg, i)});
+    const kn::Vec3 n = kn::DecodeNormalRg(params, kn::Rg{LoadU(rg, i), LoadV(rg, i)});
     StoreLanes(n.x, i, out, [](glm::vec3& p, float x) { p.x = x; });
     StoreLanes(n.y, i, out, [](glm::vec3& p, float x) { p.y = x; });
     StoreLanes(n.z, i, out, [](glm::vec3& p, float x) { p.z = x; });
