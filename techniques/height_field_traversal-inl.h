@@ -52,6 +52,25 @@ constexpr float kShadowStartOffset = 1.0e-3f;
 // climbs as it goes (start levels 0 to 4 measured on bench-wall: README, relief-exact).
 constexpr int kExactStartLevel = 2;
 
+// The per-level cell offsets, looked up by level: from a register when one vector holds every level
+// (16 lanes on AVX-512), so the lookup's few cycles replace a gather's latency on each iteration's
+// dependency chain (level -> offset -> cell fetch); gathered on narrower targets.
+class LevelOffsets {
+ public:
+  explicit LevelOffsets(const MaxMipView& m) : m_(m) {
+    if constexpr (kInRegister) table_ = hn::Load(DI(), m.level_offset);
+  }
+  HWY_INLINE VI operator()(VI level) const {
+    if constexpr (kInRegister) return hn::TableLookupLanes(table_, hn::IndicesFromVec(DI(), level));
+    return hn::GatherIndex(DI(), m_.level_offset, level);
+  }
+
+ private:
+  static constexpr bool kInRegister = hn::MaxLanes(DI()) == kMaxMipLevels;
+  const MaxMipView& m_;
+  VI table_ = hn::Zero(DI());
+};
+
 struct TraversalRay {
   VF x0, y0;   // start, level-0 cell units
   VF dx, dy;   // travel per unit of t
@@ -75,19 +94,29 @@ HWY_INLINE VF Exp2Level(VI level, int sign) {
 }
 
 // One axis of the cell at `level` around the (nudged) coordinate x: its index inside the tile and
-// its extent [lo, hi] in unwrapped level-0 units. Repeat wrap: tiles of `size0` cells.
+// its extent [lo, hi] in unwrapped level-0 units. Repeat wrap: tiles of `size0` cells. On a
+// power-of-two size every level's cells tile the texture exactly (levels past the size have one
+// cell, as wide as 2^level, bounding the whole repeating field), so the index wraps by a mask.
 struct CellAxis {
   VI index;
   VF lo, hi;
 };
-HWY_INLINE CellAxis CellAlong(VF x, VF size0, VF inv_size0, VF cell, VF inv_cell, VF cells_in_level) {
+HWY_INLINE CellAxis CellAlong(VF x, VF size0, VF inv_size0, VF cell, VF inv_cell, VF cells_in_level,
+                              bool power_of_two) {
   const DF df;
   const DI di;
+  CellAxis a;
+  if (power_of_two) {
+    const VF i = hn::Floor(hn::Mul(x, inv_cell));
+    a.index = hn::And(hn::ConvertTo(di, i), hn::Sub(hn::ConvertTo(di, cells_in_level), hn::Set(di, 1)));
+    a.lo = hn::Mul(i, cell);
+    a.hi = hn::Add(a.lo, cell);
+    return a;
+  }
   const VF tile = hn::Mul(hn::Floor(hn::Mul(x, inv_size0)), size0);
   const VF local = hn::Sub(x, tile);
   const VF last = hn::Sub(cells_in_level, hn::Set(df, 1.0f));
   const VF i = hn::Min(hn::Max(hn::Floor(hn::Mul(local, inv_cell)), hn::Zero(df)), last);
-  CellAxis a;
   a.index = hn::ConvertTo(di, i);
   a.lo = hn::MulAdd(i, cell, tile);
   a.hi = hn::Add(tile, hn::Min(hn::Mul(hn::Add(i, hn::Set(df, 1.0f)), cell), size0));
@@ -108,8 +137,8 @@ HWY_INLINE VF Level0Depth(const MaxMipView& m, VF x, VF y) {
   const DI di;
   const VF w = hn::Set(df, m.width), h = hn::Set(df, m.height);
   const VF one = hn::Set(df, 1.0f);
-  const CellAxis cx = CellAlong(x, w, hn::Set(df, 1.0f / m.width), one, one, w);
-  const CellAxis cy = CellAlong(y, h, hn::Set(df, 1.0f / m.height), one, one, h);
+  const CellAxis cx = CellAlong(x, w, hn::Set(df, 1.0f / m.width), one, one, w, m.power_of_two);
+  const CellAxis cy = CellAlong(y, h, hn::Set(df, 1.0f / m.height), one, one, h, m.power_of_two);
   const VI index = hn::Add(hn::Mul(cy.index, hn::Set(di, m.level_width[0])), cx.index);
   const VU cell = hn::GatherIndex(DU(), m.cells, index);
   const VF fx = hn::Min(hn::Max(hn::Sub(x, cx.lo), hn::Zero(df)), one);
@@ -153,44 +182,52 @@ HWY_INLINE void FallbackSearch(const MaxMipView& m, const TraversalRay& r, int l
   hit.found = hn::Or(hit.found, met);
 }
 
-// The first t in [0, t_max] with z(t) >= d(X(t)) on the lanes in `active` (see the header).
-HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& r, int start_level, int step_cap,
-                                       int fallback_layers, int refine_steps, MF active) {
-  const DF df;
-  const DI di;
-  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-  const VF size_x = hn::Set(df, m.width), size_y = hn::Set(df, m.height);
-  const VF inv_size_x = hn::Set(df, 1.0f / m.width), inv_size_y = hn::Set(df, 1.0f / m.height);
-  const VI top = hn::Set(di, m.level_count - 1);
-  const VF inv_dx = hn::Div(one, r.dx), inv_dy = hn::Div(one, r.dy);
-  const VF nudge = hn::Set(df, kCellNudgePerSize * std::max(m.width, m.height) + 1.0f / 65536.0f);
-  const VF nudge_dx = hn::CopySign(nudge, r.dx), nudge_dy = hn::CopySign(nudge, r.dy);
-  VF nudge_x = zero, nudge_y = zero;  // on lanes sitting on the boundary they just crossed
+// One batch of rays descending the chain (see the header), one iteration per Step(). Two batches
+// stepped in the same loop (TraverseMaxMipPair) overlap: each iteration is a chain of dependent
+// latencies (position -> cell -> fetch -> test -> position) that one batch alone cannot hide.
+class MaxMipTraversal {
+ public:
+  MaxMipTraversal(const MaxMipView& m, const TraversalRay& r, int start_level, MF active)
+      : m_(m), r_(r), level_offset_(m) {
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    size_x_ = hn::Set(df, m.width), size_y_ = hn::Set(df, m.height);
+    inv_size_x_ = hn::Set(df, 1.0f / m.width), inv_size_y_ = hn::Set(df, 1.0f / m.height);
+    top_ = hn::Set(di, m.level_count - 1);
+    inv_dx_ = hn::Div(one, r.dx), inv_dy_ = hn::Div(one, r.dy);
+    const VF nudge = hn::Set(df, kCellNudgePerSize * std::max(m.width, m.height) + 1.0f / 65536.0f);
+    nudge_dx_ = hn::CopySign(nudge, r.dx), nudge_dy_ = hn::CopySign(nudge, r.dy);
+    x_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dx, zero)), hn::Set(di, 1));
+    y_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dy, zero)), hn::Set(di, 1));
+    nudge_x_ = nudge_y_ = t_now_ = hit_t_ = steps_ = zero;
+    found_ = hn::FirstN(df, 0);
+    level_ = hn::Min(hn::Set(di, start_level), top_);
+    going_ = active;
+  }
 
-  TraversalHit hit;
-  hit.t = zero;
-  hit.found = hn::FirstN(df, 0);
-  hit.steps = zero;
-  VI level = hn::Min(hn::Set(di, start_level), top);
-  MF going = active;
-  for (int i = 0; i < step_cap && !hn::AllFalse(df, going); ++i) {
-    const VF t = hit.t;
-    const VF x = hn::MulAdd(t, r.dx, r.x0), y = hn::MulAdd(t, r.dy, r.y0);
-    const VF cell = Exp2Level(level, 1), inv_cell = Exp2Level(level, -1);
+  HWY_INLINE bool Going() const { return !hn::AllFalse(DF(), going_); }
+
+  HWY_INLINE void Step() {
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF t = t_now_;
+    const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
+    const VF cell = Exp2Level(level_, 1), inv_cell = Exp2Level(level_, -1);
     // Level k has ceil(W / 2^k) cells across (max_mip_chain.h); W 2^-k is exact in float.
-    const VF level_w = hn::Ceil(hn::Mul(size_x, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y, inv_cell));
-    const CellAxis cx = CellAlong(hn::Add(x, nudge_x), size_x, inv_size_x, cell, inv_cell, level_w);
-    const CellAxis cy = CellAlong(hn::Add(y, nudge_y), size_y, inv_size_y, cell, inv_cell, level_h);
-    const VI offset = hn::GatherIndex(di, m.level_offset, level);
-    VI index = hn::Add(offset, hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
-    index = hn::IfThenElseZero(hn::RebindMask(di, going), index);  // done lanes: one cached cell
-    const VU bytes = hn::GatherIndex(DU(), m.cells, index);
+    const VF level_w = hn::Ceil(hn::Mul(size_x_, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y_, inv_cell));
+    const CellAxis cx = CellAlong(hn::Add(x, nudge_x_), size_x_, inv_size_x_, cell, inv_cell, level_w, m_.power_of_two);
+    const CellAxis cy = CellAlong(hn::Add(y, nudge_y_), size_y_, inv_size_y_, cell, inv_cell, level_h, m_.power_of_two);
+    VI index = hn::Add(level_offset_(level_), hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
+    index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
+    const VU bytes = hn::GatherIndex(DU(), m_.cells, index);
     const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
     const VF d01 = UnpackChannel(bytes, 16), d11 = UnpackChannel(bytes, 24);
 
     // Where the ray leaves the cell (or its end).
-    const VF exit_x = ExitAlong(r.x0, r.dx, inv_dx, cx.lo, cx.hi), exit_y = ExitAlong(r.y0, r.dy, inv_dy, cy.lo, cy.hi);
-    const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r.t_max), t);
+    const VF exit_x = ExitAlong(r_.x0, r_.dx, inv_dx_, cx.lo, cx.hi), exit_y = ExitAlong(r_.y0, r_.dy, inv_dy_, cy.lo, cy.hi);
+    const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r_.t_max), t);
     const VF dt = hn::Sub(t_out, t);
 
     // Inside the cell, F(tau) = z(t + tau) - d(X(t + tau)) = C + B tau + A tau^2: d is bilinear,
@@ -200,29 +237,29 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
     const VF e = hn::Sub(d10, d00), f = hn::Sub(d01, d00);
     const VF g = hn::Sub(hn::Add(d00, d11), hn::Add(d10, d01));
     const VF d_in = hn::MulAdd(hn::Mul(g, fx), fy, hn::MulAdd(f, fy, hn::MulAdd(e, fx, d00)));
-    const VF c = hn::Sub(hn::MulAdd(t, r.dz, r.z0), d_in);
-    const VF b = hn::Sub(r.dz, hn::MulAdd(g, hn::MulAdd(fx, r.dy, hn::Mul(fy, r.dx)),
-                                          hn::MulAdd(e, r.dx, hn::Mul(f, r.dy))));
-    const VF a = hn::Neg(hn::Mul(g, hn::Mul(r.dx, r.dy)));
+    const VF c = hn::Sub(hn::MulAdd(t, r_.dz, r_.z0), d_in);
+    const VF b = hn::Sub(r_.dz, hn::MulAdd(g, hn::MulAdd(fx, r_.dy, hn::Mul(fy, r_.dx)),
+                                          hn::MulAdd(e, r_.dx, hn::Mul(f, r_.dy))));
+    const VF a = hn::Neg(hn::Mul(g, hn::Mul(r_.dx, r_.dy)));
     const auto value = [&](VF tau) { return hn::MulAdd(tau, hn::MulAdd(a, tau, b), c); };
     const VF disc = hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b));
     const MF at_entry = hn::Ge(c, zero);
     const MF at_exit = hn::Ge(value(dt), zero);
-    const MF leaf = hn::RebindMask(df, hn::Eq(level, hn::Zero(di)));
-    VF tau;
-    MF met;
-    if (hn::AllFalse(df, hn::And(leaf, going))) {
-      // Only coarse cells (flat, a = 0, b = dz = +-1): the hit is where z reaches the bound, and
-      // the quadratic's square root and divisions stay off this iteration's dependency chain.
-      met = hn::And(going, hn::Or(at_entry, at_exit));
-      tau = hn::Min(hn::Max(hn::Mul(hn::Neg(c), r.dz), zero), dt);
-    } else {
-      // A concave F (a < 0) may rise above 0 and fall back inside the cell. Its peak -b / 2a lies in
-      // (0, dt) iff 0 < b < -2a dt, and F there, c - b^2 / 4a, is >= 0 iff b^2 - 4ac >= 0.
-      const MF at_peak = hn::And(hn::And(hn::Lt(a, zero), hn::Gt(b, zero)),
-                                 hn::And(hn::Lt(b, hn::Mul(hn::Set(df, -2.0f), hn::Mul(a, dt))), hn::Ge(disc, zero)));
-      met = hn::And(going, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
+    // A concave F (a < 0) may rise above 0 and fall back inside the cell. Its peak -b / 2a lies in
+    // (0, dt) iff 0 < b < -2a dt, and F there, c - b^2 / 4a, is >= 0 iff b^2 - 4ac >= 0.
+    const MF at_peak = hn::And(hn::And(hn::Lt(a, zero), hn::Gt(b, zero)),
+                               hn::And(hn::Lt(b, hn::Mul(hn::Set(df, -2.0f), hn::Mul(a, dt))), hn::Ge(disc, zero)));
+    const MF met = hn::And(going_, hn::Or(at_entry, hn::Or(at_exit, at_peak)));
+    const MF leaf = hn::RebindMask(df, hn::Eq(level_, hn::Zero(di)));
+    const MF done = hn::And(met, leaf);
+    const MF descend = hn::AndNot(leaf, met);
+    const MF advance = hn::AndNot(met, going_);
 
+    // A descending lane moves to where z reaches the coarse cell's bound (F linear, b = dz = +-1).
+    // Only this cheap step feeds the next iteration's fetch; the exact root of a finished lane is
+    // solved beside the loop, off that dependency chain.
+    const VF tau_coarse = hn::IfThenElseZero(hn::Not(at_entry), hn::Min(hn::Max(hn::Mul(hn::Neg(c), r_.dz), zero), dt));
+    if (!hn::AllFalse(df, done)) {
       // The first root in (0, dt] when F(0) = c < 0 (Numerical Recipes 5.6's cancellation-free
       // forms): for b > 0 it is 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for
       // b <= 0 only a convex F (a > 0) comes back up, at (sqrt(disc) - b) / 2a.
@@ -230,35 +267,89 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
       const MF rising = hn::Gt(b, zero);
       const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
       const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
-      tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
+      VF tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
       // Final refinement: one Newton step on F from the closed-form root, kept inside the cell.
       const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
       const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
       tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
+      tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
+      hit_t_ = hn::IfThenElse(done, hn::Add(t, tau), hit_t_);
     }
-    tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
 
-    const MF done = hn::And(met, leaf);
-    const MF descend = hn::AndNot(leaf, met);
-    const MF advance = hn::AndNot(met, going);
-    hit.t = hn::IfThenElse(met, hn::Add(t, tau), hn::IfThenElse(advance, t_out, t));
+    t_now_ = hn::IfThenElse(descend, hn::Add(t, tau_coarse), hn::IfThenElse(advance, t_out, t));
     // Advanced lanes sit on the boundary they crossed; a lane descending where it stands keeps its
     // nudge (it is still on that boundary); one that moved inside the cell needs none.
-    const MF stays = hn::Eq(tau, zero);
-    nudge_x = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_x, t_out), nudge_dx),
-                             hn::IfThenElseZero(stays, nudge_x));
-    nudge_y = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_y, t_out), nudge_dy),
-                             hn::IfThenElseZero(stays, nudge_y));
-    level = hn::IfThenElse(hn::RebindMask(di, descend), hn::Sub(level, hn::Set(di, 1)), level);
-    level = hn::IfThenElse(hn::RebindMask(di, advance), hn::Min(hn::Add(level, hn::Set(di, 1)), top), level);
-    hit.steps = hn::IfThenElse(going, hn::Add(hit.steps, one), hit.steps);
-    hit.found = hn::Or(hit.found, done);
-    const MF ended = hn::And(advance, hn::Ge(t_out, r.t_max));  // left the slab without a hit
-    going = hn::AndNot(hn::Or(done, ended), going);
+    const MF stays = hn::Eq(tau_coarse, zero);
+    nudge_x_ = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_x, t_out), nudge_dx_),
+                             hn::IfThenElseZero(stays, nudge_x_));
+    nudge_y_ = hn::IfThenElse(advance, hn::IfThenElseZero(hn::Le(exit_y, t_out), nudge_dy_),
+                             hn::IfThenElseZero(stays, nudge_y_));
+    level_ = hn::IfThenElse(hn::RebindMask(di, descend), hn::Sub(level_, hn::Set(di, 1)), level_);
+    // A lane entering a sibling stays on its level: the parent it would climb to was met already
+    // (that is why the lane is down here) and would only send it back down. It climbs when it
+    // leaves the parent: across the parent's far side, from an odd index moving up or an even one
+    // moving down.
+    const VI one_i = hn::Set(di, 1);
+    const MF parent_x = hn::RebindMask(df, hn::Eq(hn::And(cx.index, one_i), x_forward_));
+    const MF parent_y = hn::RebindMask(df, hn::Eq(hn::And(cy.index, one_i), y_forward_));
+    const MF leaves_parent = hn::Or(hn::And(hn::Le(exit_x, t_out), parent_x), hn::And(hn::Le(exit_y, t_out), parent_y));
+    level_ = hn::IfThenElse(hn::RebindMask(di, hn::And(advance, leaves_parent)),
+                            hn::Min(hn::Add(level_, one_i), top_), level_);
+    steps_ = hn::IfThenElse(going_, hn::Add(steps_, one), steps_);
+    found_ = hn::Or(found_, done);
+    const MF ended = hn::And(advance, hn::Ge(t_out, r_.t_max));  // left the slab without a hit
+    going_ = hn::AndNot(hn::Or(done, ended), going_);
   }
-  hit.capped = going;
-  if (!hn::AllFalse(df, going)) FallbackSearch(m, r, fallback_layers, refine_steps, hit);
-  return hit;
+
+  // The hit after the last Step(): lanes still going hit the step cap and take the fallback.
+  HWY_INLINE TraversalHit Finish(int fallback_layers, int refine_steps) const {
+    TraversalHit hit;
+    // Found lanes end at their exact hit; the others where they stopped (t_max, or the capped
+    // lanes' last safe point, where the fallback resumes).
+    hit.t = hn::IfThenElse(found_, hit_t_, t_now_);
+    hit.found = found_;
+    hit.steps = steps_;
+    hit.capped = going_;
+    if (!hn::AllFalse(DF(), going_)) FallbackSearch(m_, r_, fallback_layers, refine_steps, hit);
+    return hit;
+  }
+
+ private:
+  const MaxMipView& m_;
+  const TraversalRay& r_;
+  const LevelOffsets level_offset_;
+  VF size_x_, size_y_, inv_size_x_, inv_size_y_, inv_dx_, inv_dy_, nudge_dx_, nudge_dy_;
+  VI top_;
+  VI x_forward_, y_forward_;  // 1 on lanes whose ray moves towards +x (+y), else 0
+  VF nudge_x_, nudge_y_;  // on lanes sitting on the boundary they just crossed
+  VF t_now_;              // each lane's position along its ray, carried from one Step to the next
+  VF hit_t_;              // the exact hit of the lanes that found one
+  VF steps_;
+  MF found_, going_;
+  VI level_;
+};
+
+// The first t in [0, t_max] with z(t) >= d(X(t)) on the lanes in `active` (see the header).
+HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& r, int start_level, int step_cap,
+                                       int fallback_layers, int refine_steps, MF active) {
+  MaxMipTraversal a(m, r, start_level, active);
+  for (int i = 0; i < step_cap && a.Going(); ++i) a.Step();
+  return a.Finish(fallback_layers, refine_steps);
+}
+
+// TraverseMaxMip on two independent batches at once; each gives what TraverseMaxMip would.
+HWY_INLINE void TraverseMaxMipPair(const MaxMipView& m, const TraversalRay& ra, const TraversalRay& rb,
+                                   int start_level, int step_cap, int fallback_layers, int refine_steps,
+                                   MF active_a, MF active_b, TraversalHit& hit_a, TraversalHit& hit_b) {
+  MaxMipTraversal a(m, ra, start_level, active_a), b(m, rb, start_level, active_b);
+  for (int i = 0; i < step_cap; ++i) {
+    const bool going_a = a.Going(), going_b = b.Going();
+    if (!going_a && !going_b) break;
+    if (going_a) a.Step();
+    if (going_b) b.Step();
+  }
+  hit_a = a.Finish(fallback_layers, refine_steps);
+  hit_b = b.Finish(fallback_layers, refine_steps);
 }
 
 // Per-pixel constants of relief-exact's searches.
@@ -285,30 +376,56 @@ HWY_INLINE VF CellCoordinate(const MaxMipView& m, VF u, float size) {
 
 // The view ray of tangent-space direction (vx, vy, vz) (towards the eye) entering at (u, v): the
 // parallax family's ray uv(s) = uv - s scale v.xy / max(v.z, kMinViewZ), s = depth.
-HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, VF vz,
-                                 const ExactSearchSettings& s, MF active) {
+struct ExactViewRay {
+  VF u, v;    // entry
+  VF gu, gv;  // UV per unit of depth
+  TraversalRay ray;
+};
+HWY_INLINE ExactViewRay MakeExactViewRay(const MaxMipView& m, VF u, VF v, VF vx, VF vy, VF vz,
+                                         const ExactSearchSettings& s) {
   const DF df;
   const VF travel = hn::Div(hn::Set(df, s.scale), hn::Max(vz, hn::Set(df, kMinViewZ)));
-  const VF gu = hn::Mul(vx, travel), gv = hn::Mul(vy, travel);  // UV per unit of depth
+  ExactViewRay e;
+  e.u = u, e.v = v;
+  e.gu = hn::Mul(vx, travel), e.gv = hn::Mul(vy, travel);
   // Start inside the first tile: a whole number of tiles changes nothing on a repeating field and
   // keeps the cell coordinates small (float precision).
   const VF u_start = hn::Sub(u, hn::Floor(u)), v_start = hn::Sub(v, hn::Floor(v));
-  TraversalRay r;
+  TraversalRay& r = e.ray;
   r.x0 = CellCoordinate(m, u_start, m.width);
   r.y0 = CellCoordinate(m, v_start, m.height);
-  r.dx = hn::Neg(hn::Mul(gu, hn::Set(df, m.width)));
-  r.dy = hn::Neg(hn::Mul(gv, hn::Set(df, m.height)));
+  r.dx = hn::Neg(hn::Mul(e.gu, hn::Set(df, m.width)));
+  r.dy = hn::Neg(hn::Mul(e.gv, hn::Set(df, m.height)));
   r.z0 = hn::Zero(df);
   r.dz = hn::Set(df, 1.0f);
   r.t_max = hn::Set(df, 1.0f);  // d <= 1: the ray meets the floor by depth 1 at the latest
-  const TraversalHit t = TraverseMaxMip(m, r, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active);
+  return e;
+}
+HWY_INLINE ExactHit HitAlong(const ExactViewRay& e, const TraversalHit& t) {
   ExactHit hit;
   hit.depth = t.t;
-  hit.u = hn::NegMulAdd(t.t, gu, u);
-  hit.v = hn::NegMulAdd(t.t, gv, v);
+  hit.u = hn::NegMulAdd(t.t, e.gu, e.u);
+  hit.v = hn::NegMulAdd(t.t, e.gv, e.v);
   hit.steps = t.steps;
   hit.capped = t.capped;
   return hit;
+}
+
+HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, VF vz,
+                                 const ExactSearchSettings& s, MF active) {
+  const ExactViewRay e = MakeExactViewRay(m, u, v, vx, vy, vz, s);
+  return HitAlong(e, TraverseMaxMip(m, e.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active));
+}
+
+// ExactViewHit of two batches, traversed together (TraverseMaxMipPair).
+HWY_INLINE void ExactViewHitPair(const MaxMipView& m, const ExactViewRay& a, const ExactViewRay& b,
+                                 const ExactSearchSettings& s, MF active_a, MF active_b, ExactHit& hit_a,
+                                 ExactHit& hit_b) {
+  TraversalHit ta, tb;
+  TraverseMaxMipPair(m, a.ray, b.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active_a,
+                     active_b, ta, tb);
+  hit_a = HitAlong(a, ta);
+  hit_b = HitAlong(b, tb);
 }
 
 // Hard self-shadowing by the same traversal: the ray from the hit towards the tangent-space light

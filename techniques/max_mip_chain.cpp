@@ -80,6 +80,7 @@ MaxMipChain::MaxMipChain(const Texture& height, bool depth_convention, ExactSurf
   view_.surface = surface;
   view_.width = static_cast<float>(w0);
   view_.height = static_cast<float>(h0);
+  view_.power_of_two = (w0 & (w0 - 1)) == 0 && (h0 & (h0 - 1)) == 0;
 }
 
 }  // namespace knurl

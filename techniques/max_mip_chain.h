@@ -29,6 +29,7 @@ struct MaxMipView {
   int level_count = 0;
   ExactSurface surface = ExactSurface::kBilinear;
   float width = 1.0f, height = 1.0f;  // level-0 cells per texture tile (= texels)
+  bool power_of_two = false;          // both sizes are powers of two
   alignas(64) int32_t level_offset[kMaxMipLevels] = {};
   alignas(64) int32_t level_width[kMaxMipLevels] = {};
   alignas(64) int32_t level_height[kMaxMipLevels] = {};

@@ -60,7 +60,9 @@ struct Agreement {
 };
 Agreement Compare(const std::vector<ExactSearchHit>& hits, const std::vector<ReferenceHit>& refs,
                   const std::vector<ViewRay>& rays, const ReferenceHeightField& field) {
-  constexpr double kSideTexels = 1e-3; // either side of the hit along the ray: far above float error
+  // Either side of the hit along the ray: 25 float ulps of a coordinate near 100 texels, and short
+  // enough to stay in the texel a ray clipping a corner by 5e-4 texel hits (seen on 64x32).
+  constexpr double kSideTexels = 2e-4;
   constexpr double kOnSurface = 1e-3; // float error of a hit on a slope of up to 256 per unit depth
   constexpr double kSlack = 2e-5;     // float error of the SIMD hit's depth
   Agreement a;
@@ -122,12 +124,16 @@ TEST_CASE("max-mip chain: each cell holds the minimum depth of the level-0 cells
 }
 
 TEST_CASE("relief-exact hits the bilinear and texel-flat surfaces where a fine double march does", "[relief-exact]") {
-  const Texture texture = BumpyTexture(61, 45, 2, 0.15);
   const std::vector<ViewRay> rays = RandomRays(4000, 3, 0.15f);  // uv in [-2, 3]: rays cross tile borders
   ExactSearchConfig config;
   config.scale = 0.1f;
   config.step_cap = 1 << 16;  // no fallback here: the traversal alone
-  for (const ExactSurface surface : {ExactSurface::kBilinear, ExactSurface::kTexelFlat}) {
+  // Odd sizes (partial cells) and powers of two (cells found by masks) take different paths.
+  for (const auto& [texture, surface] : {std::pair{BumpyTexture(61, 45, 2, 0.15), ExactSurface::kBilinear},
+                                         std::pair{BumpyTexture(61, 45, 2, 0.15), ExactSurface::kTexelFlat},
+                                         std::pair{BumpyTexture(64, 32, 2, 0.15), ExactSurface::kBilinear},
+                                         std::pair{BumpyTexture(64, 32, 2, 0.15), ExactSurface::kTexelFlat}}) {
+    INFO(texture.levels[0].width << "x" << texture.levels[0].height);
     const MaxMipChain chain(texture, false, surface);
     const ReferenceHeightField field{&texture.levels[0], false, surface, config.scale, 128.0};
     std::vector<ReferenceHit> refs;
@@ -145,6 +151,28 @@ TEST_CASE("relief-exact hits the bilinear and texel-flat surfaces where a fine d
       CHECK(a.late == 0);
     });
   }
+}
+
+TEST_CASE("relief-exact traverses two batches together exactly as it traverses each alone", "[relief-exact]") {
+  const Texture texture = BumpyTexture(64, 64, 4, 0.1);
+  const MaxMipChain chain(texture, false, ExactSurface::kBilinear);
+  const std::vector<ViewRay> rays = RandomRays(1001, 8, 0.1f);  // odd: the last batch goes alone
+  ExactSearchConfig single, pairs;
+  single.step_cap = pairs.step_cap = 24;  // some rays reach the cap: the fallback runs per batch too
+  pairs.pairs = true;
+  ForEachTarget([&] {
+    const auto a = RunExactSearch(chain.View(), single, rays), b = RunExactSearch(chain.View(), pairs, rays);
+    int capped = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      REQUIRE(a[i].u == b[i].u);
+      REQUIRE(a[i].v == b[i].v);
+      REQUIRE(a[i].depth == b[i].depth);
+      REQUIRE(a[i].steps == b[i].steps);
+      REQUIRE(a[i].capped == b[i].capped);
+      capped += a[i].capped;
+    }
+    CHECK(capped > 0);
+  });
 }
 
 TEST_CASE("relief-exact does not depend on which tile a ray enters", "[relief-exact]") {
