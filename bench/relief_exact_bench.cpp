@@ -87,7 +87,6 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ExactSearchConfig config;
   config.scale = static_cast<float>(bench_spec::kHeightScale);
   config.start_level = static_cast<int>(state.range(0));
-  config.pairs = state.range(1) != 0;
   std::vector<ExactSearchHit> hits;
   for (auto _ : state) {
     hits = knurl::test::RunExactSearch(BenchChain().View(), config, rays);
@@ -97,12 +96,7 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ReportSteps(state, hits);
 }
 // The level the view ray starts at: 2 is relief-exact's (kExactStartLevel); the others show why.
-// pairs:1 traverses two batches together, as relief-exact's functor does.
-BENCHMARK(BM_ExactSearchBenchWall)
-    ->ArgsProduct({benchmark::CreateDenseRange(0, 4, 1), {0, 1}})
-    ->ArgNames({"start", "pairs"})
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(0.5);
+BENCHMARK(BM_ExactSearchBenchWall)->DenseRange(0, 4)->ArgName("start")->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {
   const float view_z = static_cast<float>(state.range(0)) / 100.0f;

@@ -182,9 +182,7 @@ HWY_INLINE void FallbackSearch(const MaxMipView& m, const TraversalRay& r, int l
   hit.found = hn::Or(hit.found, met);
 }
 
-// One batch of rays descending the chain (see the header), one iteration per Step(). Two batches
-// stepped in the same loop (TraverseMaxMipPair) overlap: each iteration is a chain of dependent
-// latencies (position -> cell -> fetch -> test -> position) that one batch alone cannot hide.
+// One batch of rays descending the chain (see the header), one iteration per Step().
 class MaxMipTraversal {
  public:
   MaxMipTraversal(const MaxMipView& m, const TraversalRay& r, int start_level, MF active)
@@ -337,21 +335,6 @@ HWY_INLINE TraversalHit TraverseMaxMip(const MaxMipView& m, const TraversalRay& 
   return a.Finish(fallback_layers, refine_steps);
 }
 
-// TraverseMaxMip on two independent batches at once; each gives what TraverseMaxMip would.
-HWY_INLINE void TraverseMaxMipPair(const MaxMipView& m, const TraversalRay& ra, const TraversalRay& rb,
-                                   int start_level, int step_cap, int fallback_layers, int refine_steps,
-                                   MF active_a, MF active_b, TraversalHit& hit_a, TraversalHit& hit_b) {
-  MaxMipTraversal a(m, ra, start_level, active_a), b(m, rb, start_level, active_b);
-  for (int i = 0; i < step_cap; ++i) {
-    const bool going_a = a.Going(), going_b = b.Going();
-    if (!going_a && !going_b) break;
-    if (going_a) a.Step();
-    if (going_b) b.Step();
-  }
-  hit_a = a.Finish(fallback_layers, refine_steps);
-  hit_b = b.Finish(fallback_layers, refine_steps);
-}
-
 // Per-pixel constants of relief-exact's searches.
 struct ExactSearchSettings {
   float scale;         // height scale, UV units per unit of depth
@@ -415,17 +398,6 @@ HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, 
                                  const ExactSearchSettings& s, MF active) {
   const ExactViewRay e = MakeExactViewRay(m, u, v, vx, vy, vz, s);
   return HitAlong(e, TraverseMaxMip(m, e.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active));
-}
-
-// ExactViewHit of two batches, traversed together (TraverseMaxMipPair).
-HWY_INLINE void ExactViewHitPair(const MaxMipView& m, const ExactViewRay& a, const ExactViewRay& b,
-                                 const ExactSearchSettings& s, MF active_a, MF active_b, ExactHit& hit_a,
-                                 ExactHit& hit_b) {
-  TraversalHit ta, tb;
-  TraverseMaxMipPair(m, a.ray, b.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active_a,
-                     active_b, ta, tb);
-  hit_a = HitAlong(a, ta);
-  hit_b = HitAlong(b, tb);
 }
 
 // Hard self-shadowing by the same traversal: the ray from the hit towards the tangent-space light

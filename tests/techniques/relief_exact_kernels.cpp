@@ -28,14 +28,6 @@ kn::ExactSearchSettings Settings(const ExactSearchConfig& c) {
   return {c.scale, c.step_cap, c.fallback_layers, c.refine_steps, c.start_level};
 }
 
-kn::ExactViewRay LoadRay(const MaxMipView& chain, const std::vector<ViewRay>& rays, size_t i,
-                         const kn::ExactSearchSettings& settings) {
-  return kn::MakeExactViewRay(
-      chain, LoadLanes(rays, i, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.v; }),
-      LoadLanes(rays, i, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.vy; }),
-      LoadLanes(rays, i, [](const ViewRay& r) { return r.vz; }), settings);
-}
-
 void StoreHit(const kn::ExactHit& h, size_t i, std::vector<ExactSearchHit>& hits) {
   StoreLanes(h.u, i, hits, [](ExactSearchHit& o, float x) { o.u = x; });
   StoreLanes(h.v, i, hits, [](ExactSearchHit& o, float x) { o.v = x; });
@@ -52,21 +44,12 @@ std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchCon
   const MF all = hn::FirstN(df, n);
   const kn::ExactSearchSettings settings = Settings(config);
   std::vector<ExactSearchHit> hits(rays.size());
-  size_t i = 0;
-  if (config.pairs) {
-    for (; i + n < rays.size(); i += 2 * n) {
-      kn::ExactHit a, b;
-      kn::ExactViewHitPair(chain, LoadRay(chain, rays, i, settings), LoadRay(chain, rays, i + n, settings), settings,
-                           all, all, a, b);
-      StoreHit(a, i, hits);
-      StoreHit(b, i + n, hits);
-    }
-  }
-  for (; i < rays.size(); i += n) {
-    const kn::ExactViewRay r = LoadRay(chain, rays, i, settings);
-    StoreHit(kn::HitAlong(r, kn::TraverseMaxMip(chain, r.ray, settings.start_level, settings.step_cap,
-                                                 settings.fallback_layers, settings.refine_steps, all)),
-             i, hits);
+  for (size_t i = 0; i < rays.size(); i += n) {
+    const kn::ExactHit h = kn::ExactViewHit(
+        chain, LoadLanes(rays, i, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.v; }),
+        LoadLanes(rays, i, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.vy; }),
+        LoadLanes(rays, i, [](const ViewRay& r) { return r.vz; }), settings, all);
+    StoreHit(h, i, hits);
   }
   return hits;
 }

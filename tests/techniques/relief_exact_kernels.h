@@ -20,7 +20,6 @@ struct ExactSearchConfig {
   int fallback_layers = 32;
   int refine_steps = 6;
   int start_level = 2;  // height_field_traversal-inl.h's kExactStartLevel
-  bool pairs = false;   // two batches traversed together (ExactViewHitPair), as the rasterizer does
 };
 
 struct ExactSearchHit {

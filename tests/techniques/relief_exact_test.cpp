@@ -153,28 +153,6 @@ TEST_CASE("relief-exact hits the bilinear and texel-flat surfaces where a fine d
   }
 }
 
-TEST_CASE("relief-exact traverses two batches together exactly as it traverses each alone", "[relief-exact]") {
-  const Texture texture = BumpyTexture(64, 64, 4, 0.1);
-  const MaxMipChain chain(texture, false, ExactSurface::kBilinear);
-  const std::vector<ViewRay> rays = RandomRays(1001, 8, 0.1f);  // odd: the last batch goes alone
-  ExactSearchConfig single, pairs;
-  single.step_cap = pairs.step_cap = 24;  // some rays reach the cap: the fallback runs per batch too
-  pairs.pairs = true;
-  ForEachTarget([&] {
-    const auto a = RunExactSearch(chain.View(), single, rays), b = RunExactSearch(chain.View(), pairs, rays);
-    int capped = 0;
-    for (size_t i = 0; i < rays.size(); ++i) {
-      REQUIRE(a[i].u == b[i].u);
-      REQUIRE(a[i].v == b[i].v);
-      REQUIRE(a[i].depth == b[i].depth);
-      REQUIRE(a[i].steps == b[i].steps);
-      REQUIRE(a[i].capped == b[i].capped);
-      capped += a[i].capped;
-    }
-    CHECK(capped > 0);
-  });
-}
-
 TEST_CASE("relief-exact does not depend on which tile a ray enters", "[relief-exact]") {
   const Texture texture = BumpyTexture(64, 64, 4, 0.1);
   const MaxMipChain chain(texture, false, ExactSurface::kBilinear);
