@@ -35,8 +35,8 @@ Command AddBenchCommand(CLI::App& app) {
     Renderer renderer(options->threads);
     const Encoding8 encoding = scene.linear_output ? Encoding8::kLinear : Encoding8::kSrgb;
     std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-    const auto resolve = [&](int tile, const float* color, const float*) {
-      ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data());
+    const auto resolve = [&](int tile, const float* color, const float*, bool untouched) {
+      ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data(), untouched);
     };
     FrameStats stats;
     std::vector<double> times;

@@ -35,9 +35,9 @@ void BM_DisplacementSphere(benchmark::State& state) {
   FrameBuffer frame(scene_renderer.Width(), scene_renderer.Height());
   Renderer renderer(threads);
   std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*) {
+  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
     ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), Encoding8::kLinear,
-                     pixels.data());
+                     pixels.data(), untouched);
   };
   FrameStats stats = scene_renderer.Render(renderer, frame, 0, resolve);  // warm-up
   for (auto _ : state) {

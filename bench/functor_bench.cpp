@@ -40,8 +40,8 @@ void BM_TechniqueFrame(benchmark::State& state, const std::string& scene_name,
   Renderer renderer(threads);
   const Encoding8 encoding = scene.linear_output ? Encoding8::kLinear : Encoding8::kSrgb;
   std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*) {
-    ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data());
+  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
+    ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data(), untouched);
   };
   scene_renderer.Render(renderer, frame, 0, resolve);  // warm-up: binner storage, caches
   for (auto _ : state) {

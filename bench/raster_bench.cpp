@@ -204,8 +204,8 @@ void BM_FillFullScreen(benchmark::State& state) {
   FrameBuffer frame(kWidth, kHeight);
   Renderer renderer(threads);
   std::vector<uint8_t> pixels(static_cast<size_t>(kWidth) * kHeight * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*) {
-    ResolveTileRgba8(color, frame.TileRectOf(tile), kWidth, Encoding8::kLinear, pixels.data());
+  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
+    ResolveTileRgba8(color, frame.TileRectOf(tile), kWidth, Encoding8::kLinear, pixels.data(), untouched);
   };
   const glm::vec4 clear(0.05f, 0.07f, 0.12f, 1.0f);
   renderer.RenderFrame(frame, clear, {&draw, 1}, OutputChannel::kColor, resolve);  // warm-up

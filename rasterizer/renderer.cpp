@@ -194,7 +194,9 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                 job.state = draw.state;
                 draw.shade(job);
               }
-              if (last == chunks.size() && tile_done) tile_done(tile, job.color, job.depth);
+              if (last == chunks.size() && tile_done) {
+                tile_done(tile, job.color, job.depth, scratch && scratch->holds_clear);
+              }
             }
             back_end.LeaveBody();
           },

@@ -77,7 +77,9 @@ class Renderer {
 
   // Called for each tile right after its last draw, on the thread that rendered it, with the
   // tile's colour planes and depth (frame_buffer.h layout): to resolve it while it is in cache.
-  using TileDone = std::function<void(int tile, const float* color, const float* depth)>;
+  // `untouched`: no triangle reached the tile, so it holds the frame's clear (each row one colour,
+  // ResolveTileRgba8's fast path); false whenever that is not known.
+  using TileDone = std::function<void(int tile, const float* color, const float* depth, bool untouched)>;
 
   // Clears `target` to `clear` / depth 1 and renders `draws` in order. With `tile_done`, a
   // frame that fits one wave renders each tile in a per-thread scratch tile and hands it over

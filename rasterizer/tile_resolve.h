@@ -14,8 +14,10 @@ struct TileRect {
 };
 
 // `tile_color`: 4 planes of kPixelsPerTile floats (frame_buffer.h layout). `rgba`: the whole image,
-// `image_width` pixels per row, row 0 = top.
+// `image_width` pixels per row, row 0 = top. `uniform_rows`: every row of the tile is one colour
+// (a tile holding only the clear): each row's first pixel is converted and repeated, the same bytes
+// at a fraction of the reads.
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
-                      uint8_t* rgba);
+                      uint8_t* rgba, bool uniform_rows = false);
 
 }  // namespace knurl

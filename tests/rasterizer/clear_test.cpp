@@ -1,11 +1,14 @@
 // Renderer::RenderFrame's clear (rasterizer/renderer.h ClearColor): a flat colour, or a vertical
 // gradient linear in the row centre from the top row to the bottom row, across tile borders.
 #include <catch2/catch.hpp>
+#include <atomic>
 #include <cmath>
 #include <vector>
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
+#include "rasterizer/resolve.h"
+#include "rasterizer/tile_resolve.h"
 #include "tests/rasterizer/raster_test_util.h"
 #include "tests/rasterizer/test_functors.h"
 
@@ -49,7 +52,7 @@ TEST_CASE("frames resolved tile by tile show each frame's own clear, whatever th
   test::ConstantColorParams white{glm::vec4(1.0f)};
   std::vector<DrawCommand> draws = {{&triangle, test::ConstantColorShader(), &white, {}}};
   std::vector<glm::vec4> seen(static_cast<size_t>(frame.Width()) * frame.Height());
-  const Renderer::TileDone keep = [&](int tile, const float* color, const float*) {
+  const Renderer::TileDone keep = [&](int tile, const float* color, const float*, bool) {
     const TileRect r = frame.TileRectOf(tile);
     for (int y = r.y0; y < r.y0 + r.height; ++y) {
       for (int x = r.x0; x < r.x0 + r.width; ++x) {
@@ -74,6 +77,39 @@ TEST_CASE("frames resolved tile by tile show each frame's own clear, whatever th
   const glm::vec4 row_149 = red + (blue - red) * (149.5f / frame.Height());
   CHECK(glm::length(pixel(5, 0) - row_0) < 1e-6f);
   CHECK(glm::length(pixel(5, 149) - row_149) < 1e-6f);
+}
+
+TEST_CASE("tiles no triangle reached are reported untouched and resolve to the same bytes by their rows",
+          "[renderer][clear]") {
+  // 200 x 150 (partial tiles) with a triangle over the top-left corner; flat and gradient clears,
+  // linear and sRGB: the tile-by-tile resolve, untouched tiles by their first column, must equal
+  // the whole-frame resolve of the same frame byte for byte.
+  Renderer renderer(2);
+  FrameBuffer tiled(200, 150), whole(200, 150);
+  std::vector<ClipVertex> corner(3);
+  corner[0].clip = {-1.0f, 1.0f, 0.0f, 1.0f}, corner[1].clip = {-1.0f, -0.2f, 0.0f, 1.0f};
+  corner[2].clip = {0.2f, 1.0f, 0.0f, 1.0f};
+  test::TriangleListSource triangle(corner, 0);
+  test::ConstantColorParams white{glm::vec4(0.9f, 0.6f, 0.3f, 1.0f)};
+  const std::vector<DrawCommand> draws = {{&triangle, test::ConstantColorShader(), &white, {}}};
+  const glm::vec4 red(0.8f, 0.1f, 0.05f, 1.0f), blue(0.02f, 0.3f, 0.9f, 1.0f);
+  for (const ClearColor& clear : {ClearColor(red), ClearColor(red, blue)}) {
+    for (const Encoding8 encoding : {Encoding8::kLinear, Encoding8::kSrgb}) {
+      std::vector<uint8_t> pixels(static_cast<size_t>(tiled.Width()) * tiled.Height() * 4);
+      std::atomic<int> untouched_tiles = 0, touched_tiles = 0;
+      const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
+        ++(untouched ? untouched_tiles : touched_tiles);
+        ResolveTileRgba8(color, tiled.TileRectOf(tile), tiled.Width(), encoding, pixels.data(), untouched);
+      };
+      renderer.RenderFrame(tiled, clear, draws, OutputChannel::kColor, resolve);
+      renderer.RenderFrame(whole, clear, draws);
+      CHECK(pixels == ResolveRgba8(whole, encoding));
+      // The triangle covers the top-left tiles only; every other tile is reported untouched.
+      CHECK(touched_tiles > 0);
+      CHECK(untouched_tiles > touched_tiles);
+      CHECK(untouched_tiles + touched_tiles == tiled.TileCount());
+    }
+  }
 }
 
 }  // namespace
