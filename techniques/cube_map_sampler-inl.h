@@ -68,16 +68,6 @@ HWY_INLINE CubeLanes CubeFaceLanes(VF x, VF y, VF z) {
   return c;
 }
 
-HWY_INLINE Rgba FetchCubeTexel(const CubeMapView& c, VI index) {
-  const DU du;
-  const VU texel = hn::GatherIndex(du, c.texels, index);
-  Rgba r{UnpackChannel(texel, 0), UnpackChannel(texel, 8), UnpackChannel(texel, 16),
-         UnpackChannel(texel, 24)};
-  if (c.color_space == ColorSpace::kSrgb)
-    r.r = SrgbToLinear(r.r), r.g = SrgbToLinear(r.g), r.b = SrgbToLinear(r.b);
-  return r;
-}
-
 // GL_LINEAR on one face at per-lane `level`, clamp to edge.
 HWY_INLINE Rgba SampleCubeBilinear(const CubeMapView& c, const CubeLanes& at, VI level) {
   const DF df;
@@ -96,11 +86,10 @@ HWY_INLINE Rgba SampleCubeBilinear(const CubeMapView& c, const CubeLanes& at, VI
   const VI yb = hn::ConvertTo(di, WrapTexel(hn::Add(y0, one), size, WrapMode::kClamp));
   const VI width = hn::ConvertTo(di, size);
   const VI row_a = hn::Add(offset, hn::Mul(ya, width)), row_b = hn::Add(offset, hn::Mul(yb, width));
-  const Rgba top =
-      LerpRgba(FetchCubeTexel(c, hn::Add(row_a, xa)), FetchCubeTexel(c, hn::Add(row_a, xb)), fx);
-  const Rgba bottom =
-      LerpRgba(FetchCubeTexel(c, hn::Add(row_b, xa)), FetchCubeTexel(c, hn::Add(row_b, xb)), fx);
-  return LerpRgba(top, bottom, fy);
+  const auto fetch = [&](VI index) { return FetchTexelBytes(c.texels, c.color_space, index); };
+  const Rgba top = LerpRgba(fetch(hn::Add(row_a, xa)), fetch(hn::Add(row_a, xb)), fx);
+  const Rgba bottom = LerpRgba(fetch(hn::Add(row_b, xa)), fetch(hn::Add(row_b, xb)), fx);
+  return FromBytes(LerpRgba(top, bottom, fy));
 }
 
 // LOD of a unit direction per lane: near a face's centre s moves by half the angle (s = (sc/ma +

@@ -148,22 +148,33 @@ HWY_INLINE VF UnpackChannel(VU texel, int shift) {
   return hn::Mul(hn::ConvertTo(df, hn::BitCast(di, bits)), hn::Set(df, 1.0f / 255.0f));
 }
 
-// sRGB -> linear, cubic fit (error below 0.3% of full scale), applied per texel before filtering.
-HWY_INLINE VF SrgbToLinear(VF c) {
+// The four channels of the RGBA8 texels at `index` in byte units (0..255): sRGB colour channels
+// decoded to linear (x 255) first, per texel before filtering, so filtering stays linear in both
+// cases and one multiply by 1/255 after it (FromBytes) replaces one per texel and channel.
+HWY_INLINE Rgba FetchTexelBytes(const uint32_t* texels, ColorSpace space, VI index) {
   const DF df;
-  return hn::Mul(c, hn::MulAdd(c, hn::MulAdd(c, hn::Set(df, 0.305306011f), hn::Set(df, 0.682171111f)),
-                               hn::Set(df, 0.012522878f)));
-}
-
-HWY_INLINE Rgba FetchTexel(const TextureView& t, VI index) {
+  const DI di;
   const DU du;
-  const VU texel = hn::GatherIndex(du, t.texels, index);
-  Rgba c{UnpackChannel(texel, 0), UnpackChannel(texel, 8), UnpackChannel(texel, 16),
-         UnpackChannel(texel, 24)};
-  if (t.color_space == ColorSpace::kSrgb) {
-    c.r = SrgbToLinear(c.r), c.g = SrgbToLinear(c.g), c.b = SrgbToLinear(c.b);
+  const VU texel = hn::GatherIndex(du, texels, index);
+  const VU byte = hn::Set(du, 0xFFu);
+  const auto to_float = [&](VU bits) { return hn::ConvertTo(df, hn::BitCast(di, bits)); };
+  Rgba c{to_float(hn::And(texel, byte)), to_float(hn::And(hn::ShiftRight<8>(texel), byte)),
+         to_float(hn::And(hn::ShiftRight<16>(texel), byte)), to_float(hn::ShiftRight<24>(texel))};
+  if (space == ColorSpace::kSrgb) {
+    // sRGB -> linear as the cubic fit c (0.305306011 c^2 + 0.682171111 c + 0.012522878) (error below
+    // 0.3 % of full scale), in x = 255 c: its coefficients scaled by powers of 255.
+    const auto decode = [&](VF x) {
+      return hn::Mul(x, hn::MulAdd(x, hn::MulAdd(x, hn::Set(df, 0.305306011f / 65025.0f), hn::Set(df, 0.682171111f / 255.0f)),
+                                   hn::Set(df, 0.012522878f)));
+    };
+    c.r = decode(c.r), c.g = decode(c.g), c.b = decode(c.b);
   }
   return c;
+}
+
+HWY_INLINE Rgba FromBytes(const Rgba& bytes) {
+  const VF inv = hn::Set(DF(), 1.0f / 255.0f);
+  return {hn::Mul(bytes.r, inv), hn::Mul(bytes.g, inv), hn::Mul(bytes.b, inv), hn::Mul(bytes.a, inv)};
 }
 
 HWY_INLINE VF Lerp(VF a, VF b, VF t) { return hn::MulAdd(hn::Sub(b, a), t, a); }
@@ -174,9 +185,10 @@ HWY_INLINE Rgba LerpRgba(const Rgba& a, const Rgba& b, VF t) {
 
 HWY_INLINE Rgba SampleBilinear(const TextureView& t, VI level, VF u, VF v) {
   const BilinearFootprint f = Footprint(t, level, u, v, true);
-  const Rgba top = LerpRgba(FetchTexel(t, f.i00), FetchTexel(t, f.i10), f.fx);
-  const Rgba bottom = LerpRgba(FetchTexel(t, f.i01), FetchTexel(t, f.i11), f.fx);
-  return LerpRgba(top, bottom, f.fy);
+  const auto fetch = [&](VI index) { return FetchTexelBytes(t.texels, t.color_space, index); };
+  const Rgba top = LerpRgba(fetch(f.i00), fetch(f.i10), f.fx);
+  const Rgba bottom = LerpRgba(fetch(f.i01), fetch(f.i11), f.fx);
+  return FromBytes(LerpRgba(top, bottom, f.fy));
 }
 
 // The two mip levels and blend weight for lambda (GL_LINEAR_MIPMAP_LINEAR; lambda <= 0 is
