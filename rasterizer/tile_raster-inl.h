@@ -135,7 +135,7 @@ HWY_INLINE void ShadeBlock(const Functor& functor, const TileShadeJob& job, cons
       if (job.state.depth_test) write = hn::And(write, hn::Lt(new_depth, old_depth));
     }
     if (hn::AllFalse(df, write)) continue;
-    if (job.state.depth_write) hn::Store(hn::IfThenElse(write, new_depth, old_depth), df, depth_ptr);
+    if (job.state.depth_write) hn::BlendedStore(new_depth, write, df, depth_ptr);
     if (!job.state.color_write) continue;
 
     VF channels[4];
@@ -155,7 +155,7 @@ HWY_INLINE void ShadeBlock(const Functor& functor, const TileShadeJob& job, cons
     }
     for (int c = 0; c < 4; ++c) {
       float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + block_offset + batch * n;
-      hn::Store(hn::IfThenElse(write, channels[c], hn::Load(df, ptr)), df, ptr);
+      hn::BlendedStore(channels[c], write, df, ptr);
     }
   }
 }
