@@ -249,6 +249,13 @@ Json ParseJson(const std::string& path) {
     const size_t at = message.find(marker);
     if (at != std::string::npos) message = message.substr(at + marker.size());
     throw std::runtime_error("scene '" + path + "': invalid JSON " + message);
+  } catch (const Json::exception& e) {
+    // A number beyond double's range is out_of_range, not a parse error:
+    // "[json.exception.out_of_range.406] number overflow parsing '1e309'" -> "number overflow ...".
+    std::string message = e.what();
+    const size_t id_end = message.find("] ");
+    if (id_end != std::string::npos) message = message.substr(id_end + 2);
+    throw std::runtime_error("scene '" + path + "': invalid JSON: " + message);
   }
 }
 

@@ -26,6 +26,6 @@ knurl_fuzzer(triangle_setup FuzzTriangleSetup ${fuzz_raster_sources})
 # The parser maps technique names through techniques/technique.cpp, which also refers to the
 # shaders: this one links the whole technique library (a slower build).
 knurl_fuzzer(scene_file FuzzSceneFile ${fuzz_mesh_sources} ${src}/scenes/scene_file.cpp
-             ${src}/scenes/bench_spec.cpp ${src}/scenes/procedural_materials.cpp
+             ${src}/scenes/bench_spec.cpp ${src}/scenes/fractal_terrain.cpp ${src}/scenes/procedural_materials.cpp
              ${src}/scenes/procedural_textures.cpp ${src}/scenes/shapes.cpp)
 target_link_libraries(fuzz_scene_file PRIVATE knurl_techniques)
