@@ -2,8 +2,10 @@
 # The README's two commands: installs the Debian packages knurl needs (only those missing),
 # configures and builds into build/, then
 #   tools/setup.sh render   renders the default scene to knurl.png
-#   tools/setup.sh test     runs the whole test suite through CTest, then the ThreadSanitizer run of
-#                           the raster tests (tools/sanitize.sh tsan): what .ci/run does
+#   tools/setup.sh test     runs the whole test suite through CTest, then tools/sanitize.sh: the whole
+#                           suite again built with clang's AddressSanitizer + UndefinedBehaviorSanitizer,
+#                           and the ThreadSanitizer run of the raster tests. What .ci/run does.
+#                           Measured on 2 cores without ccache: ASAN_FIGURES
 # A fresh Debian 12 machine needs nothing else.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,8 +15,9 @@ case "$mode" in
   *) echo "usage: tools/setup.sh [build|render|test]" >&2; exit 2 ;;
 esac
 
+# clang and its sanitizer runtime (which clang only recommends): the ASan + UBSan build, the fuzzers.
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ clang libclang-rt-14-dev make pkg-config
   libglm-dev libopenimageio-dev openimageio-tools catch2 libhwy-dev libtbb-dev libbenchmark-dev
   libcli11-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   fonts-dejavu-core
@@ -43,5 +46,5 @@ case "$mode" in
     echo "setup: wrote $(pwd)/knurl.png" ;;
   test)
     ctest --test-dir build --output-on-failure -j"$(nproc)"
-    tools/sanitize.sh tsan ;;
+    tools/sanitize.sh all ;;
 esac

@@ -234,6 +234,11 @@ TEST_CASE("scene file errors name the file, the key and what was expected", "[sc
     const std::string e = ErrorOf("syntax.json", "{\n  \"camera\": {\"eye\": [0, 0, 3],}\n}\n");
     CHECK_THAT(e, Contains("syntax.json") && Contains("invalid JSON at line 2, column "));
   }
+  SECTION("a number beyond double's range (found by fuzz_scene_file)") {
+    const std::string e = ErrorOf("overflow.json", R"({"objects": [{"shape": {"size": -1e309}}]})");
+    CHECK(e == "scene '" + (TestDir() / "overflow.json").string() +
+                   "': invalid JSON: number overflow parsing '-1e309'");
+  }
   SECTION("unknown key") {
     const std::string e =
         ErrorOf("unknown.json",
