@@ -10,7 +10,8 @@
 #                dispatch to in the release build. The scalar (EMU128) and AVX2 paths are covered
 #                by the release suite only. Why: gcc 12 needed 26 CPU-minutes for this build with
 #                three targets (one shader file alone 5 min); clang 14 with one target needs
-#                ASAN_CPU_MINUTES.
+#                10.5 (633 CPU-seconds, about 5.5 minutes on 2 cores), its run about 5 more
+#                CPU-minutes.
 #                tools/lsan.supp holds the (third-party) leak suppressions.
 #   build-tsan/  ThreadSanitizer (KNURL_TSAN, gcc): knurl_raster_tests, the rasterizer's
 #                multi-threaded tests, with 2 threads; tools/tsan.supp holds the (oneTBB-internal)

@@ -5,7 +5,8 @@
 #   tools/setup.sh test     runs the whole test suite through CTest, then tools/sanitize.sh: the whole
 #                           suite again built with clang's AddressSanitizer + UndefinedBehaviorSanitizer,
 #                           and the ThreadSanitizer run of the raster tests. What .ci/run does.
-#                           Measured on 2 cores without ccache: ASAN_FIGURES
+#                           The ASan + UBSan build and run add about 8 minutes on 2 cores
+#                           (README, Robustness).
 # A fresh Debian 12 machine needs nothing else.
 set -euo pipefail
 cd "$(dirname "$0")/.."
