@@ -42,7 +42,12 @@ export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$(pwd)
 
 if [ "$which" != tsan ]; then
   echo "sanitize: AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
-  cmake -S . -B build-asan "${common[@]}" -DCMAKE_CXX_COMPILER=clang++ -DKNURL_SANITIZE=ON \
+  # CMake keeps the compiler a build folder was first configured with: one left by gcc is redone.
+  if [ -f build-asan/CMakeCache.txt ] &&
+     ! grep -q '^CMAKE_CXX_COMPILER:.*clang++$' build-asan/CMakeCache.txt; then
+    rm -rf build-asan
+  fi
+  CXX=clang++ cmake -S . -B build-asan "${common[@]}" -DKNURL_SANITIZE=ON \
     "-DCMAKE_CXX_FLAGS=-march=$asan_march -DHWY_COMPILE_ONLY_STATIC" >/dev/null
   # The build runs knurl_tests once to list its tests: that process reports there too.
   rm -rf "$reports" && mkdir -p "$reports"
