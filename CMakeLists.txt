@@ -25,8 +25,9 @@ if(KNURL_TSAN)
   add_compile_options(-fsanitize=thread)
   add_link_options(-fsanitize=thread)
 endif()
-# The sanitizer builds compile fewer Highway targets (tools/sanitize.sh: scalar, AVX2 and AVX-512
-# remain, i.e. 1, 8 and 16 lanes), which halves their compile time; release builds keep them all.
+# The TSan build compiles fewer Highway targets (tools/sanitize.sh: scalar, AVX2 and AVX-512 remain,
+# i.e. 1, 8 and 16 lanes; the ASan build keeps only AVX-512), which halves its compile time; release
+# builds keep them all.
 set(KNURL_HWY_DISABLED_TARGETS "" CACHE STRING "Highway targets not to compile, e.g. (HWY_SSSE3|HWY_SSE4)")
 if(KNURL_HWY_DISABLED_TARGETS)
   add_compile_definitions("HWY_DISABLED_TARGETS=${KNURL_HWY_DISABLED_TARGETS}")
