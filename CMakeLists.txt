@@ -20,6 +20,7 @@ option(KNURL_TSAN "Build with ThreadSanitizer" OFF)
 if(KNURL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(KNURL_SANITIZE=1)  # for the few time bounds in tests
 endif()
 if(KNURL_TSAN)
   add_compile_options(-fsanitize=thread)

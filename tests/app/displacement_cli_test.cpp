@@ -56,8 +56,14 @@ TEST_CASE("a displacement draw above the micro-triangle cap fails at once with o
   CHECK(r.err.find("more than 67108864 micro-triangles") != std::string::npos);
   CHECK(r.err.find("--dice-rate") != std::string::npos);
   CHECK(!std::filesystem::exists(out));
-  CHECK(seconds <
-        6.0);  // refused from the count (measured 1 s), not after dicing 70M micro-triangles
+  // Refused from the count (measured 1 s; several under AddressSanitizer on a loaded machine), not
+  // after dicing 70M micro-triangles, which takes far longer in either build.
+#ifdef KNURL_SANITIZE
+  constexpr double kLimitSeconds = 30.0;
+#else
+  constexpr double kLimitSeconds = 6.0;
+#endif
+  CHECK(seconds < kLimitSeconds);
 
   const KnurlRun low = RunKnurl(
       "render --scene sphere --technique displacement --max-micro-triangles 1000 --width 64 "
