@@ -129,27 +129,28 @@ TEST_CASE("relief-exact hits the bilinear and texel-flat surfaces where a fine d
   config.scale = 0.1f;
   config.step_cap = 1 << 16;  // no fallback here: the traversal alone
   // Odd sizes (partial cells) and powers of two (cells found by masks) take different paths.
-  for (const auto& [texture, surface] : {std::pair{BumpyTexture(61, 45, 2, 0.15), ExactSurface::kBilinear},
-                                         std::pair{BumpyTexture(61, 45, 2, 0.15), ExactSurface::kTexelFlat},
-                                         std::pair{BumpyTexture(64, 32, 2, 0.15), ExactSurface::kBilinear},
-                                         std::pair{BumpyTexture(64, 32, 2, 0.15), ExactSurface::kTexelFlat}}) {
-    INFO(texture.levels[0].width << "x" << texture.levels[0].height);
-    const MaxMipChain chain(texture, false, surface);
-    const ReferenceHeightField field{&texture.levels[0], false, surface, config.scale, 128.0};
-    std::vector<ReferenceHit> refs;
-    for (const ViewRay& r : rays) refs.push_back(ReferenceViewHit(field, {r.u, r.v}, {r.vx, r.vy, r.vz}));
-    ForEachTarget([&] {
-      const auto hits = RunExactSearch(chain.View(), config, rays);
-      REQUIRE(hits.size() == rays.size());
-      for (const ExactSearchHit& h : hits) REQUIRE(!h.capped);
-      const Agreement a = Compare(hits, refs, rays, field);
-      INFO((surface == ExactSurface::kBilinear ? "bilinear" : "texel-flat")
-           << ": " << a.close << " of " << rays.size() << " within 0.02 texel (worst " << a.worst << "), " << a.invalid
-           << " not on the surface, " << a.late << " later than the reference");
-      CHECK(a.close >= 0.995 * rays.size());
-      CHECK(a.invalid == 0);
-      CHECK(a.late == 0);
-    });
+  const Texture odd = BumpyTexture(61, 45, 2, 0.15), power_of_two = BumpyTexture(64, 32, 2, 0.15);
+  for (const Texture* field_texture : {&odd, &power_of_two}) {
+    for (const ExactSurface surface : {ExactSurface::kBilinear, ExactSurface::kTexelFlat}) {
+      const Texture& texture = *field_texture;
+      INFO(texture.levels[0].width << "x" << texture.levels[0].height);
+      const MaxMipChain chain(texture, false, surface);
+      const ReferenceHeightField field{&texture.levels[0], false, surface, config.scale, 128.0};
+      std::vector<ReferenceHit> refs;
+      for (const ViewRay& r : rays) refs.push_back(ReferenceViewHit(field, {r.u, r.v}, {r.vx, r.vy, r.vz}));
+      ForEachTarget([&] {
+        const auto hits = RunExactSearch(chain.View(), config, rays);
+        REQUIRE(hits.size() == rays.size());
+        for (const ExactSearchHit& h : hits) REQUIRE(!h.capped);
+        const Agreement a = Compare(hits, refs, rays, field);
+        INFO((surface == ExactSurface::kBilinear ? "bilinear" : "texel-flat")
+             << ": " << a.close << " of " << rays.size() << " within 0.02 texel (worst " << a.worst << "), " << a.invalid
+             << " not on the surface, " << a.late << " later than the reference");
+        CHECK(a.close >= 0.995 * rays.size());
+        CHECK(a.invalid == 0);
+        CHECK(a.late == 0);
+      });
+    }
   }
 }
 
