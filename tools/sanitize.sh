@@ -53,11 +53,7 @@ if [ "$which" != tsan ]; then
   rm -rf "$reports" && mkdir -p "$reports"
   cmake --build build-asan -j"$jobs" --target knurl_tests knurl
   status=0
-  # Left to the release run, as pure repeats of image work other ASan-run tests do: the million-
-  # triangle case (the grid case's code paths at 10x the cost, as under TSan) and the thread-count
-  # determinism check (18 renders of built-in scenes that other tests render; a value comparison).
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" \
-    -E '^(a million tiny shared-edge triangles|every thread count renders the same image)' || status=$?
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" || status=$?
   # A CLI test that expects knurl to fail would also pass if knurl aborted on a report.
   if [ -n "$(ls -A "$reports")" ]; then
     echo "sanitize: sanitizer reports in $reports:" >&2
