@@ -52,25 +52,6 @@ constexpr float kShadowStartOffset = 1.0e-3f;
 // climbs as it goes (start levels 0 to 4 measured on bench-wall: README, relief-exact).
 constexpr int kExactStartLevel = 2;
 
-// The per-level cell offsets, looked up by level: from a register when one vector holds every level
-// (16 lanes on AVX-512), so the lookup's few cycles replace a gather's latency on each iteration's
-// dependency chain (level -> offset -> cell fetch); gathered on narrower targets.
-class LevelOffsets {
- public:
-  explicit LevelOffsets(const MaxMipView& m) : m_(m) {
-    if constexpr (kInRegister) table_ = hn::Load(DI(), m.level_offset);
-  }
-  HWY_INLINE VI operator()(VI level) const {
-    if constexpr (kInRegister) return hn::TableLookupLanes(table_, hn::IndicesFromVec(DI(), level));
-    return hn::GatherIndex(DI(), m_.level_offset, level);
-  }
-
- private:
-  static constexpr bool kInRegister = hn::MaxLanes(DI()) == kMaxMipLevels;
-  const MaxMipView& m_;
-  VI table_ = hn::Zero(DI());
-};
-
 struct TraversalRay {
   VF x0, y0;   // start, level-0 cell units
   VF dx, dy;   // travel per unit of t
@@ -186,7 +167,7 @@ HWY_INLINE void FallbackSearch(const MaxMipView& m, const TraversalRay& r, int l
 class MaxMipTraversal {
  public:
   MaxMipTraversal(const MaxMipView& m, const TraversalRay& r, int start_level, MF active)
-      : m_(m), r_(r), level_offset_(m) {
+      : m_(m), r_(r) {
     const DF df;
     const DI di;
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
@@ -217,7 +198,7 @@ class MaxMipTraversal {
     const VF level_w = hn::Ceil(hn::Mul(size_x_, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y_, inv_cell));
     const CellAxis cx = CellAlong(hn::Add(x, nudge_x_), size_x_, inv_size_x_, cell, inv_cell, level_w, m_.power_of_two);
     const CellAxis cy = CellAlong(hn::Add(y, nudge_y_), size_y_, inv_size_y_, cell, inv_cell, level_h, m_.power_of_two);
-    VI index = hn::Add(level_offset_(level_), hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
+    VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
     index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
     const VU bytes = hn::GatherIndex(DU(), m_.cells, index);
     const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
@@ -315,7 +296,6 @@ class MaxMipTraversal {
  private:
   const MaxMipView& m_;
   const TraversalRay& r_;
-  const LevelOffsets level_offset_;
   VF size_x_, size_y_, inv_size_x_, inv_size_y_, inv_dx_, inv_dy_, nudge_dx_, nudge_dy_;
   VI top_;
   VI x_forward_, y_forward_;  // 1 on lanes whose ray moves towards +x (+y), else 0
