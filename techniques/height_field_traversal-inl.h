@@ -104,6 +104,29 @@ HWY_INLINE CellAxis CellAlong(VF x, VF size0, VF inv_size0, VF cell, VF inv_cell
   return a;
 }
 
+// floor(v) as an integer (|v| < 2^31). AVX-512 converts with round-down in one instruction; elsewhere
+// Floor then a conversion (which Highway follows with an overflow fix-up).
+HWY_INLINE VI FloorToInt(VF v) {
+#if HWY_TARGET <= HWY_AVX3
+  return VI{_mm512_cvt_roundps_epi32(v.raw, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)};
+#else
+  return hn::ConvertTo(DI(), hn::Floor(v));
+#endif
+}
+
+// CellAlong for a power-of-two size: the level has 2^shift cells across (shift = log2 size - level,
+// at least 0), so the index wraps by a mask and rows are found by a shift.
+HWY_INLINE CellAxis CellAlongPowerOfTwo(VF x, VF cell, VF inv_cell, VI shift) {
+  const DF df;
+  const DI di;
+  CellAxis a;
+  const VI i = FloorToInt(hn::Mul(x, inv_cell));
+  a.index = hn::And(i, hn::Sub(hn::Set(di, 1) << shift, hn::Set(di, 1)));
+  a.lo = hn::Mul(hn::ConvertTo(df, i), cell);
+  a.hi = hn::Add(a.lo, cell);
+  return a;
+}
+
 // Parameter t where the ray leaves [lo, hi] along one axis (+infinity if it does not move in it).
 HWY_INLINE VF ExitAlong(VF x0, VF d, VF inv_d, VF lo, VF hi) {
   const DF df;
@@ -163,6 +186,32 @@ HWY_INLINE void FallbackSearch(const MaxMipView& m, const TraversalRay& r, int l
   hit.found = hn::Or(hit.found, met);
 }
 
+// The first root of F(tau) = a tau^2 + b tau + c in [0, dt] of a cell the ray meets, 0 if it is met
+// at entry (c >= 0). For c < 0 (Numerical Recipes 5.6's cancellation-free forms): for b > 0 it is
+// 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for b <= 0 only a convex F (a > 0)
+// comes back up, at (sqrt(disc) - b) / 2a. Then one Newton step on F, kept inside the cell.
+HWY_INLINE VF CellRoot(VF a, VF b, VF c, VF dt) {
+  const DF df;
+  const VF zero = hn::Zero(df);
+  const VF disc = hn::NegMulAdd(hn::Mul(hn::Set(df, 4.0f), a), c, hn::Mul(b, b));
+  const VF root_disc = hn::Sqrt(hn::Max(disc, zero));
+  const MF rising = hn::Gt(b, zero);
+  const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
+  const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
+  VF tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
+  const VF value = hn::MulAdd(tau, hn::MulAdd(a, tau, b), c);
+  const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
+  const VF newton = hn::Sub(tau, hn::Div(value, slope));
+  tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
+  return hn::IfThenElseZero(hn::Lt(c, zero), tau);
+}
+
+HWY_INLINE int CeilLog2(int n) {
+  int k = 0;
+  while ((1 << k) < n) ++k;
+  return k;
+}
+
 // One batch of rays descending the chain (see the header), one iteration per Step().
 class MaxMipTraversal {
  public:
@@ -174,12 +223,15 @@ class MaxMipTraversal {
     size_x_ = hn::Set(df, m.width), size_y_ = hn::Set(df, m.height);
     inv_size_x_ = hn::Set(df, 1.0f / m.width), inv_size_y_ = hn::Set(df, 1.0f / m.height);
     top_ = hn::Set(di, m.level_count - 1);
+    log2_size_x_ = hn::Set(di, CeilLog2(static_cast<int>(m.width)));
+    log2_size_y_ = hn::Set(di, CeilLog2(static_cast<int>(m.height)));
     inv_dx_ = hn::Div(one, r.dx), inv_dy_ = hn::Div(one, r.dy);
     const VF nudge = hn::Set(df, kCellNudgePerSize * std::max(m.width, m.height) + 1.0f / 65536.0f);
     nudge_dx_ = hn::CopySign(nudge, r.dx), nudge_dy_ = hn::CopySign(nudge, r.dy);
     x_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dx, zero)), hn::Set(di, 1));
     y_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dy, zero)), hn::Set(di, 1));
-    nudge_x_ = nudge_y_ = t_now_ = hit_t_ = steps_ = zero;
+    nudge_x_ = nudge_y_ = t_now_ = steps_ = zero;
+    root_a_ = root_b_ = root_c_ = root_dt_ = root_t_ = zero;
     found_ = hn::FirstN(df, 0);
     level_ = hn::Min(hn::Set(di, start_level), top_);
     going_ = active;
@@ -194,11 +246,22 @@ class MaxMipTraversal {
     const VF t = t_now_;
     const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
     const VF cell = Exp2Level(level_, 1), inv_cell = Exp2Level(level_, -1);
-    // Level k has ceil(W / 2^k) cells across (max_mip_chain.h); W 2^-k is exact in float.
-    const VF level_w = hn::Ceil(hn::Mul(size_x_, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y_, inv_cell));
-    const CellAxis cx = CellAlong(hn::Add(x, nudge_x_), size_x_, inv_size_x_, cell, inv_cell, level_w, m_.power_of_two);
-    const CellAxis cy = CellAlong(hn::Add(y, nudge_y_), size_y_, inv_size_y_, cell, inv_cell, level_h, m_.power_of_two);
-    VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(hn::Mul(cy.index, hn::ConvertTo(di, level_w)), cx.index));
+    CellAxis cx, cy;
+    VI row;
+    if (m_.power_of_two) {
+      const VI shift_x = hn::Max(hn::Sub(log2_size_x_, level_), hn::Zero(di));
+      const VI shift_y = hn::Max(hn::Sub(log2_size_y_, level_), hn::Zero(di));
+      cx = CellAlongPowerOfTwo(hn::Add(x, nudge_x_), cell, inv_cell, shift_x);
+      cy = CellAlongPowerOfTwo(hn::Add(y, nudge_y_), cell, inv_cell, shift_y);
+      row = cy.index << shift_x;
+    } else {
+      // Level k has ceil(W / 2^k) cells across (max_mip_chain.h); W 2^-k is exact in float.
+      const VF level_w = hn::Ceil(hn::Mul(size_x_, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y_, inv_cell));
+      cx = CellAlong(hn::Add(x, nudge_x_), size_x_, inv_size_x_, cell, inv_cell, level_w, false);
+      cy = CellAlong(hn::Add(y, nudge_y_), size_y_, inv_size_y_, cell, inv_cell, level_h, false);
+      row = hn::Mul(cy.index, hn::ConvertTo(di, level_w));
+    }
+    VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(row, cx.index));
     index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
     const VU bytes = hn::GatherIndex(DU(), m_.cells, index);
     const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
@@ -235,25 +298,14 @@ class MaxMipTraversal {
     const MF advance = hn::AndNot(met, going_);
 
     // A descending lane moves to where z reaches the coarse cell's bound (F linear, b = dz = +-1).
-    // Only this cheap step feeds the next iteration's fetch; the exact root of a finished lane is
-    // solved beside the loop, off that dependency chain.
+    // Only this cheap step feeds the next iteration's fetch.
     const VF tau_coarse = hn::IfThenElseZero(hn::Not(at_entry), hn::Min(hn::Max(hn::Mul(hn::Neg(c), r_.dz), zero), dt));
-    if (!hn::AllFalse(df, done)) {
-      // The first root in (0, dt] when F(0) = c < 0 (Numerical Recipes 5.6's cancellation-free
-      // forms): for b > 0 it is 2c / -(b + sqrt(disc)) whatever the sign of a (a = 0: -c / b); for
-      // b <= 0 only a convex F (a > 0) comes back up, at (sqrt(disc) - b) / 2a.
-      const VF root_disc = hn::Sqrt(hn::Max(disc, zero));
-      const MF rising = hn::Gt(b, zero);
-      const VF numerator = hn::IfThenElse(rising, hn::Mul(hn::Set(df, -2.0f), c), hn::Sub(root_disc, b));
-      const VF denominator = hn::IfThenElse(rising, hn::Add(b, root_disc), hn::Add(a, a));
-      VF tau = hn::Min(hn::Max(hn::Div(numerator, denominator), zero), dt);  // NaN (no root) -> 0 by Max
-      // Final refinement: one Newton step on F from the closed-form root, kept inside the cell.
-      const VF slope = hn::MulAdd(hn::Add(a, a), tau, b);
-      const VF newton = hn::Sub(tau, hn::Div(value(tau), slope));
-      tau = hn::IfThenElse(hn::Gt(slope, zero), hn::Min(hn::Max(newton, zero), dt), tau);
-      tau = hn::IfThenElseZero(hn::Not(at_entry), tau);
-      hit_t_ = hn::IfThenElse(done, hn::Add(t, tau), hit_t_);
-    }
+    // The exact root of a finished lane is solved once after the loop, from the cell's F kept here.
+    root_a_ = hn::IfThenElse(done, a, root_a_);
+    root_b_ = hn::IfThenElse(done, b, root_b_);
+    root_c_ = hn::IfThenElse(done, c, root_c_);
+    root_dt_ = hn::IfThenElse(done, dt, root_dt_);
+    root_t_ = hn::IfThenElse(done, t, root_t_);
 
     t_now_ = hn::IfThenElse(descend, hn::Add(t, tau_coarse), hn::IfThenElse(advance, t_out, t));
     // Advanced lanes sit on the boundary they crossed; a lane descending where it stands keeps its
@@ -283,9 +335,10 @@ class MaxMipTraversal {
   // The hit after the last Step(): lanes still going hit the step cap and take the fallback.
   HWY_INLINE TraversalHit Finish(int fallback_layers, int refine_steps) const {
     TraversalHit hit;
+    const VF hit_t = hn::Add(root_t_, CellRoot(root_a_, root_b_, root_c_, root_dt_));
     // Found lanes end at their exact hit; the others where they stopped (t_max, or the capped
     // lanes' last safe point, where the fallback resumes).
-    hit.t = hn::IfThenElse(found_, hit_t_, t_now_);
+    hit.t = hn::IfThenElse(found_, hit_t, t_now_);
     hit.found = found_;
     hit.steps = steps_;
     hit.capped = going_;
@@ -298,10 +351,11 @@ class MaxMipTraversal {
   const TraversalRay& r_;
   VF size_x_, size_y_, inv_size_x_, inv_size_y_, inv_dx_, inv_dy_, nudge_dx_, nudge_dy_;
   VI top_;
+  VI log2_size_x_, log2_size_y_;  // used on power-of-two sizes
   VI x_forward_, y_forward_;  // 1 on lanes whose ray moves towards +x (+y), else 0
   VF nudge_x_, nudge_y_;  // on lanes sitting on the boundary they just crossed
   VF t_now_;              // each lane's position along its ray, carried from one Step to the next
-  VF hit_t_;              // the exact hit of the lanes that found one
+  VF root_a_, root_b_, root_c_, root_dt_, root_t_;  // F and the cell entry of the lanes that found a hit
   VF steps_;
   MF found_, going_;
   VI level_;
