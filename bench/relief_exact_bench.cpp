@@ -87,6 +87,7 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ExactSearchConfig config;
   config.scale = static_cast<float>(bench_spec::kHeightScale);
   config.start_level = static_cast<int>(state.range(0));
+  config.paired = state.range(1) != 0;
   std::vector<ExactSearchHit> hits;
   for (auto _ : state) {
     hits = knurl::test::RunExactSearch(BenchChain().View(), config, rays);
@@ -96,7 +97,11 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ReportSteps(state, hits);
 }
 // The level the view ray starts at: 2 is relief-exact's (kExactStartLevel); the others show why.
-BENCHMARK(BM_ExactSearchBenchWall)->DenseRange(0, 4)->ArgName("start")->Unit(benchmark::kMillisecond)->MinTime(0.5);
+// paired:1 steps two batches in turn, as the rasterizer runs relief-exact (lane_util% is per batch).
+BENCHMARK(BM_ExactSearchBenchWall)
+    ->ArgNames({"start", "paired"})
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {
   const float view_z = static_cast<float>(state.range(0)) / 100.0f;

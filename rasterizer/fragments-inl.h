@@ -72,6 +72,12 @@ struct FragmentOutput {
   MF keep;
 };
 
+// A batch and its result, for functors that shade several batches at once (tile_raster-inl.h).
+struct FragmentBatch {
+  Fragments in;
+  FragmentOutput out;
+};
+
 #endif  // HWY_TARGET != HWY_SCALAR
 
 }  // namespace HWY_NAMESPACE

@@ -9,6 +9,13 @@
 //     explicit F(const void* params);
 //     void operator()(const Fragments& in, FragmentOutput& out) const;
 //   };
+// A functor may instead shade several batches of one triangle at once (a search whose lanes finish
+// at different times refills them from the other batches): it declares
+//     static constexpr size_t kGroupBatches = G;
+//     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
+// and the tile raster collects up to G batches of one triangle, shades them, then writes them.
+// Batches of one triangle never share a pixel, so deferring their writes changes nothing; a group
+// is shaded before the next triangle's early depth test reads the depth buffer.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -82,7 +89,100 @@ HWY_INLINE MF BatchCoverage(const TriangleSetup& t, const BlockEdges& be, size_t
 }
 
 template <class Functor>
-HWY_INLINE void ShadeBlock(const Functor& functor, const TileShadeJob& job, const TriangleSetup& t,
+constexpr size_t GroupBatchesOf() {
+  if constexpr (requires { Functor::kGroupBatches; }) {
+    return Functor::kGroupBatches;
+  } else {
+    return 1;
+  }
+}
+
+// Depth test and writes of one shaded batch.
+template <class Functor>
+HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out,
+                           float* depth_ptr, VF old_depth, size_t pixel_offset) {
+  const DF df;
+  MF write = hn::And(in.active, out.keep);
+  VF new_depth = in.depth;
+  if constexpr (Functor::kWritesDepth) {
+    new_depth = out.depth;
+    if (job.state.depth_test) write = hn::And(write, hn::Lt(new_depth, old_depth));
+  }
+  if (hn::AllFalse(df, write)) return;
+  if (job.state.depth_write) hn::BlendedStore(new_depth, write, df, depth_ptr);
+  if (!job.state.color_write) return;
+
+  VF channels[4];
+  switch (job.output) {
+    case OutputChannel::kColor:
+      channels[0] = out.r, channels[1] = out.g, channels[2] = out.b, channels[3] = out.a;
+      break;
+    case OutputChannel::kDepth:
+      channels[0] = channels[1] = channels[2] = new_depth, channels[3] = hn::Set(df, 1.0f);
+      break;
+    case OutputChannel::kNormal:
+      channels[0] = out.nx, channels[1] = out.ny, channels[2] = out.nz, channels[3] = hn::Set(df, 1.0f);
+      break;
+    case OutputChannel::kUv:
+      channels[0] = out.u, channels[1] = out.v, channels[2] = hn::Zero(df), channels[3] = hn::Set(df, 1.0f);
+      break;
+  }
+  for (int c = 0; c < 4; ++c) {
+    float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + pixel_offset;
+    hn::BlendedStore(channels[c], write, df, ptr);
+  }
+}
+
+// Shades batches as they come (one at a time, or in groups of one triangle; see the header).
+template <class Functor>
+class BatchShader {
+ public:
+  BatchShader(const Functor& functor, const TileShadeJob& job) : functor_(functor), job_(job) {}
+
+  HWY_INLINE void Submit(const Fragments& in, float* depth_ptr, VF old_depth, size_t pixel_offset) {
+    if constexpr (kGroup == 1) {
+      FragmentOutput out;
+      out.keep = in.active;
+      functor_(in, out);
+      WriteBatch<Functor>(job_, in, out, depth_ptr, old_depth, pixel_offset);
+    } else {
+      FragmentBatch& b = batches_[count_];
+      b.in = in;
+      b.out.keep = in.active;
+      pending_[count_] = Pending{depth_ptr, old_depth, pixel_offset};
+      if (++count_ == kGroup) Flush();
+    }
+  }
+
+  // Shades and writes what was collected; called at the end of every triangle.
+  HWY_INLINE void Flush() {
+    if constexpr (kGroup > 1) {
+      if (count_ == 0) return;
+      functor_.ShadeGroup(batches_, count_);
+      for (size_t i = 0; i < count_; ++i) {
+        const Pending& w = pending_[i];
+        WriteBatch<Functor>(job_, batches_[i].in, batches_[i].out, w.depth_ptr, w.old_depth, w.pixel_offset);
+      }
+      count_ = 0;
+    }
+  }
+
+ private:
+  static constexpr size_t kGroup = GroupBatchesOf<Functor>();
+  struct Pending {
+    float* depth_ptr;
+    VF old_depth;
+    size_t pixel_offset;
+  };
+  const Functor& functor_;
+  const TileShadeJob& job_;
+  FragmentBatch batches_[kGroup];
+  Pending pending_[kGroup];
+  size_t count_ = 0;
+};
+
+template <class Functor>
+HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
                            int block_x, int block_y, const BlockEdges& be, bool clip_to_viewport) {
   const DF df;
   const DI di;
@@ -125,44 +225,14 @@ HWY_INLINE void ShadeBlock(const Functor& functor, const TileShadeJob& job, cons
     in.planes = t.VaryingPlanes();
     in.front_facing = t.front_facing != 0;
 
-    FragmentOutput out;
-    out.keep = active;
-    functor(in, out);
-    MF write = hn::And(active, out.keep);
-    VF new_depth = in.depth;
-    if constexpr (Functor::kWritesDepth) {
-      new_depth = out.depth;
-      if (job.state.depth_test) write = hn::And(write, hn::Lt(new_depth, old_depth));
-    }
-    if (hn::AllFalse(df, write)) continue;
-    if (job.state.depth_write) hn::BlendedStore(new_depth, write, df, depth_ptr);
-    if (!job.state.color_write) continue;
-
-    VF channels[4];
-    switch (job.output) {
-      case OutputChannel::kColor:
-        channels[0] = out.r, channels[1] = out.g, channels[2] = out.b, channels[3] = out.a;
-        break;
-      case OutputChannel::kDepth:
-        channels[0] = channels[1] = channels[2] = new_depth, channels[3] = hn::Set(df, 1.0f);
-        break;
-      case OutputChannel::kNormal:
-        channels[0] = out.nx, channels[1] = out.ny, channels[2] = out.nz, channels[3] = hn::Set(df, 1.0f);
-        break;
-      case OutputChannel::kUv:
-        channels[0] = out.u, channels[1] = out.v, channels[2] = hn::Zero(df), channels[3] = hn::Set(df, 1.0f);
-        break;
-    }
-    for (int c = 0; c < 4; ++c) {
-      float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + block_offset + batch * n;
-      hn::BlendedStore(channels[c], write, df, ptr);
-    }
+    shader.Submit(in, depth_ptr, old_depth, block_offset + batch * n);
   }
 }
 
 template <class Functor>
 void RasterizeTile(const TileShadeJob& job) {
   const Functor functor(job.params);
+  BatchShader<Functor> shader(functor, job);
   const int tile_x1 = job.tile_x0 + job.tile_w - 1;
   const int tile_y1 = job.tile_y0 + job.tile_h - 1;
   for (size_t i = 0; i < job.triangle_count; ++i) {
@@ -202,11 +272,12 @@ void RasterizeTile(const TileShadeJob& job) {
             }
             if (block_outside) continue;
             const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
-            ShadeBlock(functor, job, t, bx, by, be, clip);
+            ShadeBlock(shader, job, t, bx, by, be, clip);
           }
         }
       }
     }
+    shader.Flush();
   }
 }
 

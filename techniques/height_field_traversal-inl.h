@@ -239,10 +239,16 @@ class MaxMipTraversal {
 
   HWY_INLINE bool Going() const { return !hn::AllFalse(DF(), going_); }
 
-  HWY_INLINE void Step() {
-    const DF df;
+  // A step in two halves: the fetch of the cell each lane stands in, and the advance that tests it.
+  // Apart, a second traversal's advance can run while this one's fetch is in flight.
+  struct Cell {
+    VU bytes;
+    CellAxis cx, cy;
+  };
+  HWY_INLINE void Step() { Advance(Fetch()); }
+
+  HWY_INLINE Cell Fetch() const {
     const DI di;
-    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF t = t_now_;
     const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
     const VF cell = Exp2Level(level_, 1), inv_cell = Exp2Level(level_, -1);
@@ -263,7 +269,18 @@ class MaxMipTraversal {
     }
     VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(row, cx.index));
     index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
-    const VU bytes = hn::GatherIndex(DU(), m_.cells, index);
+    return Cell{hn::GatherIndex(DU(), m_.cells, index), cx, cy};
+  }
+
+  HWY_INLINE void Advance(const Cell& fetched) {
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF t = t_now_;
+    const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
+    const CellAxis& cx = fetched.cx;
+    const CellAxis& cy = fetched.cy;
+    const VU bytes = fetched.bytes;
     const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
     const VF d01 = UnpackChannel(bytes, 16), d11 = UnpackChannel(bytes, 24);
 
@@ -432,6 +449,45 @@ HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, 
                                  const ExactSearchSettings& s, MF active) {
   const ExactViewRay e = MakeExactViewRay(m, u, v, vx, vy, vz, s);
   return HitAlong(e, TraverseMaxMip(m, e.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active));
+}
+
+// ExactViewHit for two batches at once. A lone traversal is latency-bound: every step waits for the
+// cell fetch the previous step chose. Two are independent chains, and stepping them in turn lets
+// the core compute one while the other's fetch is in flight.
+HWY_INLINE void ExactViewHitPair(const MaxMipView& m, const ExactViewRay (&rays)[2], MF active0, MF active1,
+                                 const ExactSearchSettings& s, ExactHit (&hits)[2]) {
+  MaxMipTraversal a(m, rays[0].ray, s.start_level, active0);
+  MaxMipTraversal b(m, rays[1].ray, s.start_level, active1);
+  int steps_a = 0, steps_b = 0;
+  // While both go, each advance runs while the other traversal's fetch is in flight.
+  if (s.step_cap > 0 && a.Going() && b.Going()) {
+    MaxMipTraversal::Cell cell_a = a.Fetch();
+    for (;;) {
+      const MaxMipTraversal::Cell cell_b = b.Fetch();
+      a.Advance(cell_a), ++steps_a;
+      if (steps_a >= s.step_cap || !a.Going()) {
+        b.Advance(cell_b), ++steps_b;
+        break;
+      }
+      cell_a = a.Fetch();
+      b.Advance(cell_b), ++steps_b;
+      if (steps_b >= s.step_cap || !b.Going()) break;
+    }
+  }
+  for (;;) {
+    const bool going_a = steps_a < s.step_cap && a.Going(), going_b = steps_b < s.step_cap && b.Going();
+    if (going_a) {
+      a.Step();
+      ++steps_a;
+    } else if (going_b) {
+      b.Step();
+      ++steps_b;
+    } else {
+      break;
+    }
+  }
+  hits[0] = HitAlong(rays[0], a.Finish(s.fallback_layers, s.refine_steps));
+  hits[1] = HitAlong(rays[1], b.Finish(s.fallback_layers, s.refine_steps));
 }
 
 // Hard self-shadowing by the same traversal: the ray from the hit towards the tangent-space light

@@ -49,13 +49,11 @@ struct SurfaceFunctor {
 
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
-    const UvFootprint uv = UvWithDerivatives(in);
-    const Vec3 position = VaryingVec3(in, kVaryingPosition);
-    const Vec3 view = Normalize(Sub(Splat(p.eye), position));
-    const LightSample light_sample = SampleLight(p.light, position);
-    const Vec3& light = light_sample.l;
-
     if constexpr (kTechnique == Technique::kTexture) {
+      const UvFootprint uv = UvWithDerivatives(in);
+      const Vec3 position = VaryingVec3(in, kVaryingPosition);
+      const LightSample light_sample = SampleLight(p.light, position);
+      const Vec3& light = light_sample.l;
       const Rgba albedo = Albedo(uv.u, uv.v, uv);
       const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
       VF n_dot_l = hn::Mul(hn::Max(Dot(n, light), hn::Zero(df)), light_sample.falloff);
@@ -66,82 +64,148 @@ struct SurfaceFunctor {
       out.nx = n.x, out.ny = n.y, out.nz = n.z, out.u = uv.u, out.v = uv.v;
       return;
     } else {
-      const TangentFrame frame = FrameFromVaryings(in);
-      // Light and view in tangent space: interpolated from the vertices (the transposed TBN applied
-      // per vertex, surface_geometry.h), or the per-pixel directions through the per-pixel frame.
-      const bool per_vertex = p.lighting_space == LightingSpace::kTangentPerVertex;
-      const Vec3 view_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingViewTangent)) : ToTangent(frame, view);
-      const Vec3 light_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingLightTangent)) : ToTangent(frame, light);
-      VF u = uv.u, v = uv.v;
-      VF shadow = light_sample.falloff;  // scales the direct terms, like the shadows below
-      VF hit_depth = hn::Zero(df);
-
+      const Setting s = Look(in);
+      Found f{s.uv.u, s.uv.v, hn::Zero(df), s.light_sample.falloff};
       if constexpr (kOffsets) {
-        const MipPair mips = SelectMips(p.height, LodOf(p.height, uv));
-        VF h = SampleHeightTrilinear(p.height, mips, u, v);
+        const MipPair mips = SelectMips(p.height, LodOf(p.height, s.uv));
+        VF h = SampleHeightTrilinear(p.height, mips, f.u, f.v);
         if (p.height_convention == HeightConvention::kDepth) h = hn::Sub(hn::Set(df, 1.0f), h);
-        ParallaxOffset(h, view_t.x, view_t.y, view_t.z, p.height_scale, p.height_bias,
-                       kTechnique == Technique::kParallaxLimited, u, v);
+        ParallaxOffset(h, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale, p.height_bias,
+                       kTechnique == Technique::kParallaxLimited, f.u, f.v);
       }
       if constexpr (kSearches) {
-        const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, uv))};
-        SearchState s = LinearSearch(depth_at, u, v, view_t.x, view_t.y, view_t.z, p.height_scale,
-                                     p.min_layers, p.max_layers, in.active);
-        if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, s, p.refine_steps);
-        if constexpr (kTechnique == Technique::kPom) PomIntersect(s);
-        u = s.u, v = s.v, hit_depth = s.depth;
+        const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, s.uv))};
+        SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
+                                          p.min_layers, p.max_layers, in.active);
+        if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
+        if constexpr (kTechnique == Technique::kPom) PomIntersect(search);
+        f.u = search.u, f.v = search.v, f.hit_depth = search.depth;
         if (p.self_shadow != ShadowMode::kNone) {
-          shadow = hn::Mul(shadow, SelfShadow(depth_at, s, light_t.x, light_t.y, light_t.z, p.height_scale,
-                                              p.max_layers / 2, p.self_shadow == ShadowMode::kSoft,
-                                              p.shadow_softness, in.active));
+          f.shadow = hn::Mul(f.shadow, SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z,
+                                                  p.height_scale, p.max_layers / 2,
+                                                  p.self_shadow == ShadowMode::kSoft, p.shadow_softness, in.active));
         }
       }
       if constexpr (kExact) {
-        // The exact first hit on the level-0 surface, whatever the pixel's footprint (no LOD).
-        const ExactSearchSettings exact{p.height_scale, p.exact_step_cap, p.max_layers, p.refine_steps};
-        const ExactHit hit = ExactViewHit(p.height_bounds, u, v, view_t.x, view_t.y, view_t.z, exact, in.active);
-        u = hit.u, v = hit.v, hit_depth = hit.depth;
-        if (p.self_shadow == ShadowMode::kHard) {
-          shadow = ExactSelfShadow(p.height_bounds, hit, light_t.x, light_t.y, light_t.z, exact, in.active);
-        } else if (p.self_shadow == ShadowMode::kSoft) {
-          // Tatarchuk's soft estimate needs the heights along the whole light ray, so it samples them
-          // as the other searches do, from the exact hit.
-          SearchState s;
-          s.u = u, s.v = v, s.depth = hit_depth;
-          const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, uv))};
-          shadow = SelfShadow(depth_at, s, light_t.x, light_t.y, light_t.z, p.height_scale, p.max_layers / 2, true,
-                              p.shadow_softness, in.active);
-        }
+        const ExactSearchSettings exact = ExactSettings();
+        f = FoundExact(in, s, ExactViewHit(p.height_bounds, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, exact,
+                                           in.active));
       }
-      if (p.shadow_map.depth) shadow = hn::Mul(shadow, ShadowMapVisibility(p.shadow_map, position, light_t.z));
-      if constexpr (kOffsets || kSearches || kExact) {
-        if (p.discard_outside_uv) {
-          const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-          const MF inside = hn::And(hn::And(hn::Ge(u, zero), hn::Le(u, one)), hn::And(hn::Ge(v, zero), hn::Le(v, one)));
-          out.keep = hn::And(out.keep, inside);
-        }
-      }
-
-      ShadingNormal n;
-      if constexpr (kTechnique == Technique::kBump) {
-        n.tangent = BumpNormal(uv);
-        n.world = FromTangent(frame, n.tangent);
-      } else if constexpr (kTechnique == Technique::kDisplacement) {
-        // Micro-triangles carry the displaced surface's normal (displacement_stage.h): no map.
-        n.world = frame.n;
-        n.tangent = Vec3{hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
-      } else {
-        n = MappedNormal(frame, uv, position, u, v);
-      }
-      // Textures at the shifted coordinate use the unperturbed derivatives (textureGrad).
-      const Rgba albedo = Albedo(u, v, uv);
-      const Rgba c = per_vertex ? BlinnPhong(p.light, albedo, n.tangent, light_t, view_t, shadow)
-                                : BlinnPhong(p.light, albedo, n.world, light, view, shadow);
-      out.r = c.r, out.g = c.g, out.b = c.b, out.a = c.a;
-      const Vec3& n_world = n.world;
-      out.nx = n_world.x, out.ny = n_world.y, out.nz = n_world.z, out.u = u, out.v = v;
-      if constexpr (kDepthOut) out.depth = DepthOfHit(in, position, view, view_t, hit_depth);
+      Shade(in, s, f, out);
     }
+  }
+
+  // relief-exact shades its batches in pairs: their two traversals step in turn, so one's cell
+  // fetch is waited for while the other computes (height_field_traversal-inl.h, ExactViewHitPair).
+  static constexpr size_t kGroupBatches = kExact ? 2 : 1;
+
+  void ShadeGroup(FragmentBatch* batches, size_t count) const {
+    if (count == 1) {
+      (*this)(batches[0].in, batches[0].out);
+      return;
+    }
+    const ExactSearchSettings exact = ExactSettings();
+    Setting settings[2];
+    ExactViewRay rays[2];
+    for (size_t i = 0; i < 2; ++i) {
+      const Setting& s = settings[i] = Look(batches[i].in);
+      rays[i] = MakeExactViewRay(p.height_bounds, s.uv.u, s.uv.v, s.view_t.x, s.view_t.y, s.view_t.z, exact);
+    }
+    ExactHit hits[2];
+    ExactViewHitPair(p.height_bounds, rays, batches[0].in.active, batches[1].in.active, exact, hits);
+    for (size_t i = 0; i < 2; ++i) {
+      const Fragments& in = batches[i].in;
+      Shade(in, settings[i], FoundExact(in, settings[i], hits[i]), batches[i].out);
+    }
+  }
+
+  // What every technique but `texture` knows of a fragment before it looks at the height field.
+  struct Setting {
+    UvFootprint uv;
+    Vec3 position, view;
+    LightSample light_sample;
+    TangentFrame frame;
+    Vec3 view_t, light_t;  // view and light in tangent space
+  };
+
+  HWY_INLINE Setting Look(const Fragments& in) const {
+    Setting s;
+    s.uv = UvWithDerivatives(in);
+    s.position = VaryingVec3(in, kVaryingPosition);
+    s.view = Normalize(Sub(Splat(p.eye), s.position));
+    s.light_sample = SampleLight(p.light, s.position);
+    s.frame = FrameFromVaryings(in);
+    // Light and view in tangent space: interpolated from the vertices (the transposed TBN applied
+    // per vertex, surface_geometry.h), or the per-pixel directions through the per-pixel frame.
+    const bool per_vertex = p.lighting_space == LightingSpace::kTangentPerVertex;
+    s.view_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingViewTangent)) : ToTangent(s.frame, s.view);
+    s.light_t = per_vertex ? Normalize(VaryingVec3(in, kVaryingLightTangent))
+                           : ToTangent(s.frame, s.light_sample.l);
+    return s;
+  }
+
+  // Where the technique moved the texture coordinate, the depth it found there and the light's
+  // visibility.
+  struct Found {
+    VF u, v, hit_depth, shadow;
+  };
+
+  HWY_INLINE ExactSearchSettings ExactSettings() const {
+    return ExactSearchSettings{p.height_scale, p.exact_step_cap, p.max_layers, p.refine_steps};
+  }
+
+  // relief-exact's hit (the exact first hit on the level-0 surface, whatever the pixel's footprint:
+  // no LOD) and its self-shadow.
+  HWY_INLINE Found FoundExact(const Fragments& in, const Setting& s, const ExactHit& hit) const {
+    Found f{hit.u, hit.v, hit.depth, s.light_sample.falloff};
+    if (p.self_shadow == ShadowMode::kHard) {
+      f.shadow = ExactSelfShadow(p.height_bounds, hit, s.light_t.x, s.light_t.y, s.light_t.z, ExactSettings(),
+                                 in.active);
+    } else if (p.self_shadow == ShadowMode::kSoft) {
+      // Tatarchuk's soft estimate needs the heights along the whole light ray, so it samples them
+      // as the other searches do, from the exact hit.
+      SearchState search;
+      search.u = f.u, search.v = f.v, search.depth = f.hit_depth;
+      const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, s.uv))};
+      f.shadow = SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z, p.height_scale,
+                            p.max_layers / 2, true, p.shadow_softness, in.active);
+    }
+    return f;
+  }
+
+  // Discard, normal, albedo and Blinn-Phong at the coordinate the technique found.
+  HWY_INLINE void Shade(const Fragments& in, const Setting& s, const Found& f, FragmentOutput& out) const {
+    const DF df;
+    VF shadow = f.shadow;
+    if (p.shadow_map.depth) shadow = hn::Mul(shadow, ShadowMapVisibility(p.shadow_map, s.position, s.light_t.z));
+    if constexpr (kOffsets || kSearches || kExact) {
+      if (p.discard_outside_uv) {
+        const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+        const MF inside = hn::And(hn::And(hn::Ge(f.u, zero), hn::Le(f.u, one)),
+                                  hn::And(hn::Ge(f.v, zero), hn::Le(f.v, one)));
+        out.keep = hn::And(out.keep, inside);
+      }
+    }
+
+    ShadingNormal n;
+    if constexpr (kTechnique == Technique::kBump) {
+      n.tangent = BumpNormal(s.uv);
+      n.world = FromTangent(s.frame, n.tangent);
+    } else if constexpr (kTechnique == Technique::kDisplacement) {
+      // Micro-triangles carry the displaced surface's normal (displacement_stage.h): no map.
+      n.world = s.frame.n;
+      n.tangent = Vec3{hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
+    } else {
+      n = MappedNormal(s.frame, s.uv, s.position, f.u, f.v);
+    }
+    // Textures at the shifted coordinate use the unperturbed derivatives (textureGrad).
+    const Rgba albedo = Albedo(f.u, f.v, s.uv);
+    const Rgba c = p.lighting_space == LightingSpace::kTangentPerVertex
+                       ? BlinnPhong(p.light, albedo, n.tangent, s.light_t, s.view_t, shadow)
+                       : BlinnPhong(p.light, albedo, n.world, s.light_sample.l, s.view, shadow);
+    out.r = c.r, out.g = c.g, out.b = c.b, out.a = c.a;
+    out.nx = n.world.x, out.ny = n.world.y, out.nz = n.world.z, out.u = f.u, out.v = f.v;
+    if constexpr (kDepthOut) out.depth = DepthOfHit(in, s.position, s.view, s.view_t, f.hit_depth);
   }
 
   // The albedo texel times glTF's baseColorFactor.

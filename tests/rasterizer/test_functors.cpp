@@ -62,6 +62,15 @@ struct Varyings {
   }
 };
 
+// Varyings, shaded three batches at a time (tile_raster-inl.h's groups).
+struct GroupedVaryings : Varyings {
+  static constexpr size_t kGroupBatches = 3;
+  explicit GroupedVaryings(const void* p) : Varyings(p) {}
+  void ShadeGroup(FragmentBatch* batches, size_t count) const {
+    for (size_t i = 0; i < count; ++i) (*this)(batches[i].in, batches[i].out);
+  }
+};
+
 struct Derivatives {
   static constexpr bool kWritesDepth = false;
   explicit Derivatives(const void*) {}
@@ -79,11 +88,13 @@ struct Derivatives {
 TileShadeFn GetConstantColor() { return &RasterizeTile<ConstantColor>; }
 TileShadeFn GetCountWrites() { return &RasterizeTile<CountWrites>; }
 TileShadeFn GetVaryings() { return &RasterizeTile<Varyings>; }
+TileShadeFn GetGroupedVaryings() { return &RasterizeTile<GroupedVaryings>; }
 TileShadeFn GetDerivatives() { return &RasterizeTile<Derivatives>; }
 #else
 TileShadeFn GetConstantColor() { return nullptr; }
 TileShadeFn GetCountWrites() { return nullptr; }
 TileShadeFn GetVaryings() { return nullptr; }
+TileShadeFn GetGroupedVaryings() { return nullptr; }
 TileShadeFn GetDerivatives() { return nullptr; }
 #endif
 
@@ -96,10 +107,12 @@ namespace knurl::test {
 HWY_EXPORT(GetConstantColor);
 HWY_EXPORT(GetCountWrites);
 HWY_EXPORT(GetVaryings);
+HWY_EXPORT(GetGroupedVaryings);
 HWY_EXPORT(GetDerivatives);
 TileShadeFn ConstantColorShader() { return HWY_DYNAMIC_DISPATCH(GetConstantColor)(); }
 TileShadeFn CountWritesShader() { return HWY_DYNAMIC_DISPATCH(GetCountWrites)(); }
 TileShadeFn VaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetVaryings)(); }
+TileShadeFn GroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetGroupedVaryings)(); }
 TileShadeFn DerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetDerivatives)(); }
 
 std::vector<int64_t> RunnableTargets() {

@@ -25,6 +25,8 @@ TileShadeFn CountWritesShader();
 
 // Writes varyings 0..3 (perspective-correct) as RGBA.
 TileShadeFn VaryingsShader();
+// The same, from a functor that shades batches in groups of three.
+TileShadeFn GroupedVaryingsShader();
 
 // Writes (ddx(varying 0), ddy(varying 0), ddx(varying 1), ddy(varying 1)) as RGBA.
 TileShadeFn DerivativesShader();

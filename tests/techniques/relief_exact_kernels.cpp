@@ -44,7 +44,23 @@ std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchCon
   const MF all = hn::FirstN(df, n);
   const kn::ExactSearchSettings settings = Settings(config);
   std::vector<ExactSearchHit> hits(rays.size());
-  for (size_t i = 0; i < rays.size(); i += n) {
+  const auto view_ray = [&](size_t at) {
+    return kn::MakeExactViewRay(
+        chain, LoadLanes(rays, at, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, at, [](const ViewRay& r) { return r.v; }),
+        LoadLanes(rays, at, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, at, [](const ViewRay& r) { return r.vy; }),
+        LoadLanes(rays, at, [](const ViewRay& r) { return r.vz; }), settings);
+  };
+  size_t i = 0;
+  if (config.paired) {
+    for (; i + 2 * n <= rays.size(); i += 2 * n) {
+      const kn::ExactViewRay pair[2] = {view_ray(i), view_ray(i + n)};
+      kn::ExactHit found[2];
+      kn::ExactViewHitPair(chain, pair, all, all, settings, found);
+      StoreHit(found[0], i, hits);
+      StoreHit(found[1], i + n, hits);
+    }
+  }
+  for (; i < rays.size(); i += n) {
     const kn::ExactHit h = kn::ExactViewHit(
         chain, LoadLanes(rays, i, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.v; }),
         LoadLanes(rays, i, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.vy; }),

@@ -20,6 +20,7 @@ struct ExactSearchConfig {
   int fallback_layers = 32;
   int refine_steps = 6;
   int start_level = 2;  // height_field_traversal-inl.h's kExactStartLevel
+  bool paired = false;  // two batches at a time, as the rasterizer shades them (ExactViewHitPair)
 };
 
 struct ExactSearchHit {
