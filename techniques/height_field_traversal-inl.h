@@ -127,11 +127,28 @@ HWY_INLINE CellAxis CellAlongPowerOfTwo(VF x, VF cell, VF inv_cell, VI shift) {
   return a;
 }
 
-// Parameter t where the ray leaves [lo, hi] along one axis (+infinity if it does not move in it).
-HWY_INLINE VF ExitAlong(VF x0, VF d, VF inv_d, VF lo, VF hi) {
+// How a ray leaves cells along one axis: through hi where it moves forward (or not at all), else
+// through lo; the parameter per unit of distance is 1/d, or a huge one where d = 0 (x0 < hi then,
+// so the exit lies far beyond any t_max).
+struct ExitAxis {
+  MF forward;
+  VF inv_d;
+};
+HWY_INLINE ExitAxis ExitAxisOf(VF d) {
   const DF df;
-  const VF wall = hn::IfThenElse(hn::Gt(d, hn::Zero(df)), hn::Sub(hi, x0), hn::Sub(lo, x0));
-  return hn::IfThenElse(hn::Eq(d, hn::Zero(df)), hn::Set(df, 3.0e38f), hn::Mul(wall, inv_d));
+  return ExitAxis{hn::Ge(d, hn::Zero(df)),
+                  hn::IfThenElse(hn::Eq(d, hn::Zero(df)), hn::Set(df, 3.0e38f), hn::Div(hn::Set(df, 1.0f), d))};
+}
+// Parameter t where the ray from x0 leaves [lo, hi].
+HWY_INLINE VF ExitAlong(const ExitAxis& axis, VF x0, VF lo, VF hi) {
+  return hn::Mul(hn::Sub(hn::IfThenElse(axis.forward, hi, lo), x0), axis.inv_d);
+}
+
+// A depth byte of a cell, unscaled (0..255): the traversal works in byte units of depth.
+HWY_INLINE VF DepthByte(VU cell, int shift) {
+  const DF df;
+  const DI di;
+  return hn::ConvertTo(df, hn::BitCast(di, hn::And(hn::ShiftRightSame(cell, shift), hn::Set(DU(), 0xFFu))));
 }
 
 // Depth at X on the level-0 surface, from the chain's level-0 cells: bilinear from the four corners,
@@ -225,7 +242,12 @@ class MaxMipTraversal {
     top_ = hn::Set(di, m.level_count - 1);
     log2_size_x_ = hn::Set(di, CeilLog2(static_cast<int>(m.width)));
     log2_size_y_ = hn::Set(di, CeilLog2(static_cast<int>(m.height)));
-    inv_dx_ = hn::Div(one, r.dx), inv_dy_ = hn::Div(one, r.dy);
+    exit_x_ = ExitAxisOf(r.dx), exit_y_ = ExitAxisOf(r.dy);
+    // Depth in byte units: z and its rate scaled by 255 (F scales with them; its roots do not).
+    const VF bytes = hn::Set(df, 255.0f);
+    z0_bytes_ = hn::Mul(r.z0, bytes), dz_bytes_ = hn::Mul(r.dz, bytes);
+    // A flat cell's bound d is met where z = d, tau = (d - z) / dz; |dz| = 1, so 1 / dz = dz.
+    tau_per_c_ = hn::Mul(r.dz, hn::Set(df, -1.0f / 255.0f));
     const VF nudge = hn::Set(df, kCellNudgePerSize * std::max(m.width, m.height) + 1.0f / 65536.0f);
     nudge_dx_ = hn::CopySign(nudge, r.dx), nudge_dy_ = hn::CopySign(nudge, r.dy);
     x_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dx, zero)), hn::Set(di, 1));
@@ -281,11 +303,11 @@ class MaxMipTraversal {
     const CellAxis& cx = fetched.cx;
     const CellAxis& cy = fetched.cy;
     const VU bytes = fetched.bytes;
-    const VF d00 = UnpackChannel(bytes, 0), d10 = UnpackChannel(bytes, 8);
-    const VF d01 = UnpackChannel(bytes, 16), d11 = UnpackChannel(bytes, 24);
+    const VF d00 = DepthByte(bytes, 0), d10 = DepthByte(bytes, 8);
+    const VF d01 = DepthByte(bytes, 16), d11 = DepthByte(bytes, 24);
 
     // Where the ray leaves the cell (or its end).
-    const VF exit_x = ExitAlong(r_.x0, r_.dx, inv_dx_, cx.lo, cx.hi), exit_y = ExitAlong(r_.y0, r_.dy, inv_dy_, cy.lo, cy.hi);
+    const VF exit_x = ExitAlong(exit_x_, r_.x0, cx.lo, cx.hi), exit_y = ExitAlong(exit_y_, r_.y0, cy.lo, cy.hi);
     const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r_.t_max), t);
     const VF dt = hn::Sub(t_out, t);
 
@@ -296,8 +318,8 @@ class MaxMipTraversal {
     const VF e = hn::Sub(d10, d00), f = hn::Sub(d01, d00);
     const VF g = hn::Sub(hn::Add(d00, d11), hn::Add(d10, d01));
     const VF d_in = hn::MulAdd(hn::Mul(g, fx), fy, hn::MulAdd(f, fy, hn::MulAdd(e, fx, d00)));
-    const VF c = hn::Sub(hn::MulAdd(t, r_.dz, r_.z0), d_in);
-    const VF b = hn::Sub(r_.dz, hn::MulAdd(g, hn::MulAdd(fx, r_.dy, hn::Mul(fy, r_.dx)),
+    const VF c = hn::Sub(hn::MulAdd(t, dz_bytes_, z0_bytes_), d_in);
+    const VF b = hn::Sub(dz_bytes_, hn::MulAdd(g, hn::MulAdd(fx, r_.dy, hn::Mul(fy, r_.dx)),
                                           hn::MulAdd(e, r_.dx, hn::Mul(f, r_.dy))));
     const VF a = hn::Neg(hn::Mul(g, hn::Mul(r_.dx, r_.dy)));
     const auto value = [&](VF tau) { return hn::MulAdd(tau, hn::MulAdd(a, tau, b), c); };
@@ -316,7 +338,7 @@ class MaxMipTraversal {
 
     // A descending lane moves to where z reaches the coarse cell's bound (F linear, b = dz = +-1).
     // Only this cheap step feeds the next iteration's fetch.
-    const VF tau_coarse = hn::IfThenElseZero(hn::Not(at_entry), hn::Min(hn::Max(hn::Mul(hn::Neg(c), r_.dz), zero), dt));
+    const VF tau_coarse = hn::IfThenElseZero(hn::Not(at_entry), hn::Min(hn::Max(hn::Mul(c, tau_per_c_), zero), dt));
     // The exact root of a finished lane is solved once after the loop, from the cell's F kept here.
     root_a_ = hn::IfThenElse(done, a, root_a_);
     root_b_ = hn::IfThenElse(done, b, root_b_);
@@ -366,7 +388,9 @@ class MaxMipTraversal {
  private:
   const MaxMipView& m_;
   const TraversalRay& r_;
-  VF size_x_, size_y_, inv_size_x_, inv_size_y_, inv_dx_, inv_dy_, nudge_dx_, nudge_dy_;
+  VF size_x_, size_y_, inv_size_x_, inv_size_y_, nudge_dx_, nudge_dy_;
+  ExitAxis exit_x_, exit_y_;
+  VF z0_bytes_, dz_bytes_, tau_per_c_;
   VI top_;
   VI log2_size_x_, log2_size_y_;  // used on power-of-two sizes
   VI x_forward_, y_forward_;  // 1 on lanes whose ray moves towards +x (+y), else 0
