@@ -100,7 +100,7 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
 // paired:1 steps two batches in turn, as the rasterizer runs relief-exact (lane_util% is per batch).
 BENCHMARK(BM_ExactSearchBenchWall)
     ->ArgNames({"start", "paired"})
-    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({2, 1})
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({0, 1})->Args({1, 1})->Args({2, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {

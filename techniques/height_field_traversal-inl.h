@@ -223,20 +223,22 @@ HWY_INLINE VF CellRoot(VF a, VF b, VF c, VF dt) {
   return hn::IfThenElseZero(hn::Lt(c, zero), tau);
 }
 
+// log2 of a power of two (of the next one up otherwise).
 HWY_INLINE int CeilLog2(int n) {
   int k = 0;
   while ((1 << k) < n) ++k;
   return k;
 }
 
-// One batch of rays descending the chain (see the header), one iteration per Step().
+// One batch of rays descending the chain (see the header), one iteration per Step() (or per
+// Fetch() + Advance(), to interleave two traversals: ExactViewHitPair).
 class MaxMipTraversal {
  public:
   MaxMipTraversal(const MaxMipView& m, const TraversalRay& r, int start_level, MF active)
       : m_(m), r_(r) {
     const DF df;
     const DI di;
-    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF zero = hn::Zero(df);
     size_x_ = hn::Set(df, m.width), size_y_ = hn::Set(df, m.height);
     inv_size_x_ = hn::Set(df, 1.0f / m.width), inv_size_y_ = hn::Set(df, 1.0f / m.height);
     top_ = hn::Set(di, m.level_count - 1);
