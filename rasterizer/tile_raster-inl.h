@@ -13,9 +13,11 @@
 // at different times refills them from the other batches): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
-// and the tile raster collects up to G batches of one triangle, shades them, then writes them.
-// Batches of one triangle never share a pixel, so deferring their writes changes nothing; a group
-// is shaded before the next triangle's early depth test reads the depth buffer.
+// and the tile raster collects up to G batches, shades them, then writes them. A batch joins the
+// group only if it shares no pixel with the batches already in it (batches of one triangle never
+// do; small triangles fill a group from several); otherwise the group is shaded and written first,
+// before the new batch's early depth test reads the depth buffer. So the frame is the one batches
+// shaded in order would give.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -139,6 +141,19 @@ class BatchShader {
  public:
   BatchShader(const Functor& functor, const TileShadeJob& job) : functor_(functor), job_(job) {}
 
+  // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: a
+  // collected batch with one of its pixels must be written first.
+  HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
+    if constexpr (kGroup > 1) {
+      for (size_t i = 0; i < count_; ++i) {
+        if (pending_[i].pixel_offset == pixel_offset && !hn::AllFalse(DF(), hn::And(batches_[i].in.active, cover))) {
+          Flush();
+          return;
+        }
+      }
+    }
+  }
+
   HWY_INLINE void Submit(const Fragments& in, float* depth_ptr, VF old_depth, size_t pixel_offset) {
     if constexpr (kGroup == 1) {
       FragmentOutput out;
@@ -154,7 +169,7 @@ class BatchShader {
     }
   }
 
-  // Shades and writes what was collected; called at the end of every triangle.
+  // Shades and writes what was collected; called at the end of the tile.
   HWY_INLINE void Flush() {
     if constexpr (kGroup > 1) {
       if (count_ == 0) return;
@@ -212,6 +227,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     // must neither vanish nor draw over everything.
     in.depth = hn::Min(hn::Max(in.depth, hn::Zero(df)), hn::Set(df, 1.0f));
     float* depth_ptr = job.depth + block_offset + batch * n;
+    shader.BeforeDepthTest(block_offset + batch * n, cover);
     const VF old_depth = hn::Load(df, depth_ptr);
     MF active = cover;
     if (job.state.depth_test && !Functor::kWritesDepth) {
@@ -277,8 +293,8 @@ void RasterizeTile(const TileShadeJob& job) {
         }
       }
     }
-    shader.Flush();
   }
+  shader.Flush();
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR
