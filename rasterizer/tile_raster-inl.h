@@ -99,40 +99,77 @@ constexpr size_t GroupBatchesOf() {
   }
 }
 
-// Depth test and writes of one shaded batch.
+// What a shaded batch writes: the write mask (after the late depth test), depth and colour.
+struct BatchWrite {
+  MF write;
+  VF depth;
+  VF channels[4];
+};
+
+template <class Functor>
+HWY_INLINE BatchWrite ResultOf(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out, VF old_depth) {
+  const DF df;
+  BatchWrite w;
+  w.write = hn::And(in.active, out.keep);
+  w.depth = in.depth;
+  if constexpr (Functor::kWritesDepth) {
+    w.depth = out.depth;
+    if (job.state.depth_test) w.write = hn::And(w.write, hn::Lt(w.depth, old_depth));
+  }
+  switch (job.output) {
+    case OutputChannel::kColor:
+      w.channels[0] = out.r, w.channels[1] = out.g, w.channels[2] = out.b, w.channels[3] = out.a;
+      break;
+    case OutputChannel::kDepth:
+      w.channels[0] = w.channels[1] = w.channels[2] = w.depth, w.channels[3] = hn::Set(df, 1.0f);
+      break;
+    case OutputChannel::kNormal:
+      w.channels[0] = out.nx, w.channels[1] = out.ny, w.channels[2] = out.nz, w.channels[3] = hn::Set(df, 1.0f);
+      break;
+    case OutputChannel::kUv:
+      w.channels[0] = out.u, w.channels[1] = out.v, w.channels[2] = hn::Zero(df), w.channels[3] = hn::Set(df, 1.0f);
+      break;
+  }
+  return w;
+}
+
+// Depth test and writes of one shaded batch, to the batch's own pixels.
 template <class Functor>
 HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out,
                            float* depth_ptr, VF old_depth, size_t pixel_offset) {
   const DF df;
-  MF write = hn::And(in.active, out.keep);
-  VF new_depth = in.depth;
-  if constexpr (Functor::kWritesDepth) {
-    new_depth = out.depth;
-    if (job.state.depth_test) write = hn::And(write, hn::Lt(new_depth, old_depth));
-  }
-  if (hn::AllFalse(df, write)) return;
-  if (job.state.depth_write) hn::BlendedStore(new_depth, write, df, depth_ptr);
+  const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
+  if (hn::AllFalse(df, w.write)) return;
+  if (job.state.depth_write) hn::BlendedStore(w.depth, w.write, df, depth_ptr);
   if (!job.state.color_write) return;
-
-  VF channels[4];
-  switch (job.output) {
-    case OutputChannel::kColor:
-      channels[0] = out.r, channels[1] = out.g, channels[2] = out.b, channels[3] = out.a;
-      break;
-    case OutputChannel::kDepth:
-      channels[0] = channels[1] = channels[2] = new_depth, channels[3] = hn::Set(df, 1.0f);
-      break;
-    case OutputChannel::kNormal:
-      channels[0] = out.nx, channels[1] = out.ny, channels[2] = out.nz, channels[3] = hn::Set(df, 1.0f);
-      break;
-    case OutputChannel::kUv:
-      channels[0] = out.u, channels[1] = out.v, channels[2] = hn::Zero(df), channels[3] = hn::Set(df, 1.0f);
-      break;
-  }
   for (int c = 0; c < 4; ++c) {
     float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + pixel_offset;
-    hn::BlendedStore(channels[c], write, df, ptr);
+    hn::BlendedStore(w.channels[c], w.write, df, ptr);
   }
+}
+
+// The same for a packed batch whose quad q goes to pixel offset quad_offset[q].
+template <class Functor>
+HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out, VF old_depth,
+                           const size_t* quad_offset, size_t quads) {
+  const DF df;
+  const hn::CappedTag<float, 4> dq;
+  const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
+  if (hn::AllFalse(df, w.write)) return;
+  alignas(64) float lanes[hn::MaxLanes(DF())];
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(df, w.write, bits);
+  const auto store = [&](VF v, float* base) {
+    hn::Store(v, df, lanes);
+    for (size_t q = 0; q < quads; ++q) {
+      const uint8_t quad_bits = static_cast<uint8_t>((bits[q / 2] >> (4 * (q % 2))) & 0xFu);
+      if (quad_bits == 0) continue;
+      hn::BlendedStore(hn::Load(dq, lanes + 4 * q), hn::LoadMaskBits(dq, &quad_bits), dq, base + quad_offset[q]);
+    }
+  };
+  if (job.state.depth_write) store(w.depth, job.depth);
+  if (!job.state.color_write) return;
+  for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
 // Shades batches as they come (one at a time, or in groups of one triangle; see the header).
@@ -156,10 +193,15 @@ class BatchShader {
 
   HWY_INLINE void Submit(const Fragments& in, float* depth_ptr, VF old_depth, size_t pixel_offset) {
     if constexpr (kGroup == 1) {
-      FragmentOutput out;
-      out.keep = in.active;
-      functor_(in, out);
-      WriteBatch<Functor>(job_, in, out, depth_ptr, old_depth, pixel_offset);
+      const uint32_t quads = ActiveQuads(in.active);
+      if (quads == kAllQuads) {  // a full batch needs no packing (batches of a triangle commute)
+        FragmentOutput out;
+        out.keep = in.active;
+        functor_(in, out);
+        WriteBatch<Functor>(job_, in, out, depth_ptr, old_depth, pixel_offset);
+      } else {
+        Pack(in, old_depth, pixel_offset, quads);
+      }
     } else {
       FragmentBatch& b = batches_[count_];
       b.in = in;
@@ -169,8 +211,14 @@ class BatchShader {
     }
   }
 
+  // Called after each triangle: packed quads share the triangle's planes.
+  HWY_INLINE void EndTriangle() {
+    if constexpr (kGroup == 1) ShadePacked();
+  }
+
   // Shades and writes what was collected; called at the end of the tile.
   HWY_INLINE void Flush() {
+    if constexpr (kGroup == 1) ShadePacked();
     if constexpr (kGroup > 1) {
       if (count_ == 0) return;
       functor_.ShadeGroup(batches_, count_);
@@ -184,6 +232,60 @@ class BatchShader {
 
  private:
   static constexpr size_t kGroup = GroupBatchesOf<Functor>();
+  static constexpr size_t kQuads = hn::MaxLanes(DF()) / 4;
+  static constexpr uint32_t kAllQuads = (1u << kQuads) - 1;
+
+  // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
+  static HWY_INLINE uint32_t ActiveQuads(MF active) {
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(DF(), active, bits);
+    const uint32_t lanes = bits[0] | uint32_t{bits[1]} << 8;
+    uint32_t quads = 0;
+    for (size_t q = 0; q < kQuads; ++q) quads |= ((lanes >> (4 * q)) & 0xFu) ? 1u << q : 0u;
+    return quads;
+  }
+
+  // Small triangles cover few quads of each 4x4 block: their active quads are packed into full
+  // batches (quads keep their 2x2 lanes, so derivatives are unchanged) and written back quad by quad.
+  HWY_INLINE void Pack(const Fragments& in, VF old_depth, size_t pixel_offset, uint32_t quads) {
+    const DF df;
+    const DI di;
+    for (size_t q = 0; q < kQuads; ++q) {
+      if (!(quads & (1u << q))) continue;
+      const size_t j = packed_quads_;
+      // Lanes of destination quad j take source quad q's lanes; the others keep their own.
+      alignas(64) int32_t index[hn::MaxLanes(DF())];
+      for (size_t lane = 0; lane < hn::Lanes(df); ++lane) index[lane] = static_cast<int32_t>(lane);
+      for (size_t i = 0; i < 4; ++i) index[4 * j + i] = static_cast<int32_t>(4 * q + i);
+      const auto move = hn::SetTableIndices(df, index);
+      const MF into = hn::RebindMask(df, hn::Eq(hn::ShiftRight<2>(hn::Iota(di, 0)), hn::Set(di, static_cast<int32_t>(j))));
+      const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
+      if (j == 0) packed_ = in, packed_depth_ = old_depth;
+      packed_.x = take(packed_.x, in.x), packed_.y = take(packed_.y, in.y);
+      packed_.depth = take(packed_.depth, in.depth), packed_.w = take(packed_.w, in.w);
+      packed_.rel_x = take(packed_.rel_x, in.rel_x), packed_.rel_y = take(packed_.rel_y, in.rel_y);
+      packed_depth_ = take(packed_depth_, old_depth);
+      packed_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_.active), hn::VecFromMask(df, in.active)));
+      if (j == 0) packed_.active = hn::And(packed_.active, into);  // quads not filled yet stay off
+      quad_offset_[j] = pixel_offset + 4 * q;
+      if (++packed_quads_ == kQuads) ShadePacked();
+    }
+  }
+
+  HWY_INLINE void ShadePacked() {
+    if (packed_quads_ == 0) return;
+    FragmentOutput out;
+    out.keep = packed_.active;
+    functor_(packed_, out);
+    WriteQuads<Functor>(job_, packed_, out, packed_depth_, quad_offset_, packed_quads_);
+    packed_quads_ = 0;
+  }
+
+  Fragments packed_;
+  VF packed_depth_;
+  size_t quad_offset_[kQuads];
+  size_t packed_quads_ = 0;
+
   struct Pending {
     float* depth_ptr;
     VF old_depth;
@@ -293,6 +395,7 @@ void RasterizeTile(const TileShadeJob& job) {
         }
       }
     }
+    shader.EndTriangle();
   }
   shader.Flush();
 }
