@@ -9,15 +9,16 @@
 //     explicit F(const void* params);
 //     void operator()(const Fragments& in, FragmentOutput& out) const;
 //   };
-// A functor may instead shade several batches of one triangle at once (a search whose lanes finish
-// at different times refills them from the other batches): it declares
+// A functor may instead shade several batches at once (relief-exact interleaves the traversals of
+// two): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
 // and the tile raster collects up to G batches, shades them, then writes them. A batch joins the
 // group only if it shares no pixel with the batches already in it (batches of one triangle never
 // do; small triangles fill a group from several); otherwise the group is shaded and written first,
-// before the new batch's early depth test reads the depth buffer. So the frame is the one batches
-// shaded in order would give.
+// before the new batch's early depth test reads the depth buffer. Other functors get the partly
+// covered batches of a triangle packed quad by quad into full ones (BatchShader::Pack). Either
+// way the frame is the one batches shaded in order would give.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -135,12 +136,12 @@ HWY_INLINE BatchWrite ResultOf(const TileShadeJob& job, const Fragments& in, con
 
 // Depth test and writes of one shaded batch, to the batch's own pixels.
 template <class Functor>
-HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out,
-                           float* depth_ptr, VF old_depth, size_t pixel_offset) {
+HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out, VF old_depth,
+                           size_t pixel_offset) {
   const DF df;
   const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
   if (hn::AllFalse(df, w.write)) return;
-  if (job.state.depth_write) hn::BlendedStore(w.depth, w.write, df, depth_ptr);
+  if (job.state.depth_write) hn::BlendedStore(w.depth, w.write, df, job.depth + pixel_offset);
   if (!job.state.color_write) return;
   for (int c = 0; c < 4; ++c) {
     float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + pixel_offset;
@@ -172,7 +173,8 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
-// Shades batches as they come (one at a time, or in groups of one triangle; see the header).
+// Shades batches as they come: full ones at once, partly covered ones packed, or in the functor's
+// groups (see the header).
 template <class Functor>
 class BatchShader {
  public:
@@ -191,14 +193,14 @@ class BatchShader {
     }
   }
 
-  HWY_INLINE void Submit(const Fragments& in, float* depth_ptr, VF old_depth, size_t pixel_offset) {
+  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset) {
     if constexpr (kGroup == 1) {
       const uint32_t quads = ActiveQuads(in.active);
       if (quads == kAllQuads) {  // a full batch needs no packing (batches of a triangle commute)
         FragmentOutput out;
         out.keep = in.active;
         functor_(in, out);
-        WriteBatch<Functor>(job_, in, out, depth_ptr, old_depth, pixel_offset);
+        WriteBatch<Functor>(job_, in, out, old_depth, pixel_offset);
       } else {
         Pack(in, old_depth, pixel_offset, quads);
       }
@@ -206,7 +208,7 @@ class BatchShader {
       FragmentBatch& b = batches_[count_];
       b.in = in;
       b.out.keep = in.active;
-      pending_[count_] = Pending{depth_ptr, old_depth, pixel_offset};
+      pending_[count_] = Pending{old_depth, pixel_offset};
       if (++count_ == kGroup) Flush();
     }
   }
@@ -224,7 +226,7 @@ class BatchShader {
       functor_.ShadeGroup(batches_, count_);
       for (size_t i = 0; i < count_; ++i) {
         const Pending& w = pending_[i];
-        WriteBatch<Functor>(job_, batches_[i].in, batches_[i].out, w.depth_ptr, w.old_depth, w.pixel_offset);
+        WriteBatch<Functor>(job_, batches_[i].in, batches_[i].out, w.old_depth, w.pixel_offset);
       }
       count_ = 0;
     }
@@ -254,11 +256,11 @@ class BatchShader {
       if (!(quads & (1u << q))) continue;
       const size_t j = packed_quads_;
       // Lanes of destination quad j take source quad q's lanes; the others keep their own.
-      alignas(64) int32_t index[hn::MaxLanes(DF())];
-      for (size_t lane = 0; lane < hn::Lanes(df); ++lane) index[lane] = static_cast<int32_t>(lane);
-      for (size_t i = 0; i < 4; ++i) index[4 * j + i] = static_cast<int32_t>(4 * q + i);
-      const auto move = hn::SetTableIndices(df, index);
-      const MF into = hn::RebindMask(df, hn::Eq(hn::ShiftRight<2>(hn::Iota(di, 0)), hn::Set(di, static_cast<int32_t>(j))));
+      const VI lane = hn::Iota(di, 0);
+      const auto into_i = hn::Eq(hn::ShiftRight<2>(lane), hn::Set(di, static_cast<int32_t>(j)));
+      const VI shift = hn::Set(di, static_cast<int32_t>(4 * q) - static_cast<int32_t>(4 * j));
+      const auto move = hn::IndicesFromVec(df, hn::IfThenElse(into_i, hn::Add(lane, shift), lane));
+      const MF into = hn::RebindMask(df, into_i);
       const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
       if (j == 0) packed_ = in, packed_depth_ = old_depth;
       packed_.x = take(packed_.x, in.x), packed_.y = take(packed_.y, in.y);
@@ -287,7 +289,6 @@ class BatchShader {
   size_t packed_quads_ = 0;
 
   struct Pending {
-    float* depth_ptr;
     VF old_depth;
     size_t pixel_offset;
   };
@@ -343,7 +344,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.planes = t.VaryingPlanes();
     in.front_facing = t.front_facing != 0;
 
-    shader.Submit(in, depth_ptr, old_depth, block_offset + batch * n);
+    shader.Submit(in, old_depth, block_offset + batch * n);
   }
 }
 
