@@ -9,16 +9,17 @@
 //     explicit F(const void* params);
 //     void operator()(const Fragments& in, FragmentOutput& out) const;
 //   };
-// A functor may instead shade several batches at once (relief-exact interleaves the traversals of
-// two): it declares
+// The partly covered batches of a triangle are packed quad by quad into full ones
+// (BatchShader::Pack: small triangles cover few quads of a 4x4 block), shaded once and written back
+// per quad. A functor may also shade several batches at once (relief-exact interleaves the
+// traversals of two): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
-// and the tile raster collects up to G batches, shades them, then writes them. A batch joins the
-// group only if it shares no pixel with the batches already in it (batches of one triangle never
-// do; small triangles fill a group from several); otherwise the group is shaded and written first,
-// before the new batch's early depth test reads the depth buffer. Other functors get the partly
-// covered batches of a triangle packed quad by quad into full ones (BatchShader::Pack). Either
-// way the frame is the one batches shaded in order would give.
+// and the tile raster collects up to G batches (full or packed), shades them, then writes them. A
+// batch joins the group only if it shares no pixel with the batches already in it (batches of one
+// triangle never do; small triangles fill a group from several); otherwise the group is shaded and
+// written first, before the new batch's early depth test reads the depth buffer. Either way the
+// frame is the one batches shaded in order would give.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -173,8 +174,9 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
-// Shades batches as they come: full ones at once, partly covered ones packed, or in the functor's
-// groups (see the header).
+// Shades batches as they come: full ones at once, the partly covered quads of a triangle packed
+// into full batches, and, for functors that take groups, up to kGroupBatches of those at a time
+// (see the header).
 template <class Functor>
 class BatchShader {
  public:
@@ -184,9 +186,11 @@ class BatchShader {
   // collected batch with one of its pixels must be written first.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
     if constexpr (kGroup > 1) {
+      if (count_ == 0) return;
+      const uint32_t cover_lanes = LaneBits(cover);
       for (size_t i = 0; i < count_; ++i) {
-        if (pending_[i].pixel_offset == pixel_offset && !hn::AllFalse(DF(), hn::And(batches_[i].in.active, cover))) {
-          Flush();
+        if (SharesPixel(pending_[i], pixel_offset, cover_lanes)) {
+          ShadeGroup();
           return;
         }
       }
@@ -194,42 +198,28 @@ class BatchShader {
   }
 
   HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset) {
-    if constexpr (kGroup == 1) {
-      const uint32_t quads = ActiveQuads(in.active);
-      if (quads == kAllQuads) {  // a full batch needs no packing (batches of a triangle commute)
-        FragmentOutput out;
-        out.keep = in.active;
-        functor_(in, out);
-        WriteBatch<Functor>(job_, in, out, old_depth, pixel_offset);
-      } else {
-        Pack(in, old_depth, pixel_offset, quads);
-      }
+    const uint32_t lanes = LaneBits(in.active);
+    const uint32_t quads = QuadsOf(lanes);
+    // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
+    if (kQuads == 1 || quads == kAllQuads) {
+      Pending whole;
+      whole.old_depth = old_depth;
+      whole.lanes = lanes;
+      whole.quads = 0;
+      whole.quad_offset[0] = pixel_offset;
+      Shade(in, whole);
     } else {
-      FragmentBatch& b = batches_[count_];
-      b.in = in;
-      b.out.keep = in.active;
-      pending_[count_] = Pending{old_depth, pixel_offset};
-      if (++count_ == kGroup) Flush();
+      Pack(in, old_depth, pixel_offset, quads);
     }
   }
 
   // Called after each triangle: packed quads share the triangle's planes.
-  HWY_INLINE void EndTriangle() {
-    if constexpr (kGroup == 1) ShadePacked();
-  }
+  HWY_INLINE void EndTriangle() { ShadePacked(); }
 
   // Shades and writes what was collected; called at the end of the tile.
   HWY_INLINE void Flush() {
-    if constexpr (kGroup == 1) ShadePacked();
-    if constexpr (kGroup > 1) {
-      if (count_ == 0) return;
-      functor_.ShadeGroup(batches_, count_);
-      for (size_t i = 0; i < count_; ++i) {
-        const Pending& w = pending_[i];
-        WriteBatch<Functor>(job_, batches_[i].in, batches_[i].out, w.old_depth, w.pixel_offset);
-      }
-      count_ = 0;
-    }
+    ShadePacked();
+    ShadeGroup();
   }
 
  private:
@@ -237,14 +227,68 @@ class BatchShader {
   static constexpr size_t kQuads = hn::MaxLanes(DF()) / 4;
   static constexpr uint32_t kAllQuads = (1u << kQuads) - 1;
 
-  // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
-  static HWY_INLINE uint32_t ActiveQuads(MF active) {
+  // Where a shaded batch goes: its own pixels from quad_offset[0] on (quads == 0), or, packed,
+  // quad q to quad_offset[q] for q < quads.
+  struct Pending {
+    VF old_depth;
+    uint32_t lanes;  // bit i: lane i active
+    size_t quads;
+    size_t quad_offset[kQuads];
+  };
+
+  static HWY_INLINE uint32_t LaneBits(MF mask) {
     uint8_t bits[8] = {};
-    hn::StoreMaskBits(DF(), active, bits);
-    const uint32_t lanes = bits[0] | uint32_t{bits[1]} << 8;
+    hn::StoreMaskBits(DF(), mask, bits);
+    return bits[0] | uint32_t{bits[1]} << 8;
+  }
+
+  // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
+  static HWY_INLINE uint32_t QuadsOf(uint32_t lanes) {
     uint32_t quads = 0;
     for (size_t q = 0; q < kQuads; ++q) quads |= ((lanes >> (4 * q)) & 0xFu) ? 1u << q : 0u;
     return quads;
+  }
+
+  static HWY_INLINE bool SharesPixel(const Pending& p, size_t pixel_offset, uint32_t cover_lanes) {
+    if (p.quads == 0) return p.quad_offset[0] == pixel_offset && (p.lanes & cover_lanes) != 0;
+    for (size_t q = 0; q < p.quads; ++q) {
+      const size_t into = p.quad_offset[q] - pixel_offset;  // wraps when below: then never < 4 * kQuads
+      if (into >= 4 * kQuads) continue;
+      if ((p.lanes >> (4 * q)) & (cover_lanes >> into) & 0xFu) return true;
+    }
+    return false;
+  }
+
+  HWY_INLINE void Shade(const Fragments& in, const Pending& where) {
+    if constexpr (kGroup == 1) {
+      FragmentOutput out;
+      out.keep = in.active;
+      functor_(in, out);
+      Write(in, out, where);
+    } else {
+      FragmentBatch& b = batches_[count_];
+      b.in = in;
+      b.out.keep = in.active;
+      pending_[count_] = where;
+      if (++count_ == kGroup) ShadeGroup();
+    }
+  }
+
+  HWY_INLINE void ShadeGroup() {
+    if constexpr (kGroup > 1) {
+      if (count_ == 0) return;
+      functor_.ShadeGroup(batches_, count_);
+      for (size_t i = 0; i < count_; ++i) Write(batches_[i].in, batches_[i].out, pending_[i]);
+      count_ = 0;
+    }
+  }
+
+  HWY_INLINE void Write(const Fragments& in, const FragmentOutput& out, const Pending& where) {
+    if (where.quads == 0) {
+      WriteBatch<Functor>(job_, in, out, where.old_depth, where.quad_offset[0]);
+    } else {
+      WriteQuads<Functor>(job_, in, out, where.old_depth, where.quad_offset, where.quads);
+    }
   }
 
   // Small triangles cover few quads of each 4x4 block: their active quads are packed into full
@@ -254,7 +298,7 @@ class BatchShader {
     const DI di;
     for (size_t q = 0; q < kQuads; ++q) {
       if (!(quads & (1u << q))) continue;
-      const size_t j = packed_quads_;
+      const size_t j = packed_.quads;
       // Lanes of destination quad j take source quad q's lanes; the others keep their own.
       const VI lane = hn::Iota(di, 0);
       const auto into_i = hn::Eq(hn::ShiftRight<2>(lane), hn::Set(di, static_cast<int32_t>(j)));
@@ -262,38 +306,29 @@ class BatchShader {
       const auto move = hn::IndicesFromVec(df, hn::IfThenElse(into_i, hn::Add(lane, shift), lane));
       const MF into = hn::RebindMask(df, into_i);
       const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
-      if (j == 0) packed_ = in, packed_depth_ = old_depth;
-      packed_.x = take(packed_.x, in.x), packed_.y = take(packed_.y, in.y);
-      packed_.depth = take(packed_.depth, in.depth), packed_.w = take(packed_.w, in.w);
-      packed_.rel_x = take(packed_.rel_x, in.rel_x), packed_.rel_y = take(packed_.rel_y, in.rel_y);
-      packed_depth_ = take(packed_depth_, old_depth);
-      packed_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_.active), hn::VecFromMask(df, in.active)));
-      if (j == 0) packed_.active = hn::And(packed_.active, into);  // quads not filled yet stay off
-      quad_offset_[j] = pixel_offset + 4 * q;
-      if (++packed_quads_ == kQuads) ShadePacked();
+      if (j == 0) packed_in_ = in, packed_.old_depth = old_depth;
+      packed_in_.x = take(packed_in_.x, in.x), packed_in_.y = take(packed_in_.y, in.y);
+      packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
+      packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
+      packed_.old_depth = take(packed_.old_depth, old_depth);
+      packed_in_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_in_.active), hn::VecFromMask(df, in.active)));
+      if (j == 0) packed_in_.active = hn::And(packed_in_.active, into);  // quads not filled yet stay off
+      packed_.quad_offset[j] = pixel_offset + 4 * q;
+      if (++packed_.quads == kQuads) ShadePacked();
     }
   }
 
   HWY_INLINE void ShadePacked() {
-    if (packed_quads_ == 0) return;
-    FragmentOutput out;
-    out.keep = packed_.active;
-    functor_(packed_, out);
-    WriteQuads<Functor>(job_, packed_, out, packed_depth_, quad_offset_, packed_quads_);
-    packed_quads_ = 0;
+    if (kQuads == 1 || packed_.quads == 0) return;
+    packed_.lanes = LaneBits(packed_in_.active);
+    Shade(packed_in_, packed_);
+    packed_.quads = 0;
   }
 
-  Fragments packed_;
-  VF packed_depth_;
-  size_t quad_offset_[kQuads];
-  size_t packed_quads_ = 0;
-
-  struct Pending {
-    VF old_depth;
-    size_t pixel_offset;
-  };
   const Functor& functor_;
   const TileShadeJob& job_;
+  Fragments packed_in_;
+  Pending packed_{.quads = 0};
   FragmentBatch batches_[kGroup];
   Pending pending_[kGroup];
   size_t count_ = 0;

@@ -33,12 +33,18 @@ TEST_CASE("a functor shading batches in groups draws the frame one shading them 
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> coord(-20.0, 220.0), depth(0.05, 0.95), val(-2.0, 2.0);
   // Overlapping triangles at random depths, near and far in random order: a group written after
-  // the next triangle's depth test would let far fragments through.
+  // the next triangle's depth test would let far fragments through. Large ones, then small ones
+  // (a few pixels: their quads are packed into batches that join groups) piled on a few blocks.
+  std::uniform_real_distribution<double> near_centre(40.0, 60.0), corner(-4.0, 4.0);
   std::vector<ClipVertex> vertices;
-  for (int t = 0; t < 60; ++t) {
+  for (int t = 0; t < 260; ++t) {
     const float z = static_cast<float>(depth(rng));
     const std::vector<float> varyings = {static_cast<float>(t), static_cast<float>(val(rng)), z, 1.0f};
-    for (int k = 0; k < 3; ++k) vertices.push_back(ScreenVertex(coord(rng), coord(rng) * 0.75, w, h, z, 1.0f, varyings));
+    const double cx = near_centre(rng), cy = near_centre(rng);
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec2 p = t < 60 ? glm::dvec2(coord(rng), coord(rng) * 0.75) : glm::dvec2(cx + corner(rng), cy + corner(rng));
+      vertices.push_back(ScreenVertex(p.x, p.y, w, h, z, 1.0f, varyings));
+    }
   }
   for (int64_t target : RunnableTargets()) {
     hwy::SetSupportedTargetsForTest(target);
