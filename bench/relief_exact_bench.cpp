@@ -96,11 +96,11 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays.size()), benchmark::Counter::kIsIterationInvariantRate);
   ReportSteps(state, hits);
 }
-// The level the view ray starts at: 2 is relief-exact's (kExactStartLevel); the others show why.
+// The level the view ray starts at: 0 is relief-exact's (kExactStartLevel); the others show why.
 // paired:1 steps two batches in turn, as the rasterizer runs relief-exact (lane_util% is per batch).
 BENCHMARK(BM_ExactSearchBenchWall)
     ->ArgNames({"start", "paired"})
-    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({0, 1})->Args({1, 1})->Args({2, 1})
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({0, 1})->Args({2, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {

@@ -47,10 +47,10 @@ constexpr float kCellNudgePerSize = 1.0f / 524288.0f;
 // The shadow ray starts this far (in depth) above the hit, so the surface it leaves does not occlude
 // it: a quarter of one 8-bit height step.
 constexpr float kShadowStartOffset = 1.0e-3f;
-// Where the view ray starts its descent by default: a level whose cells (4 x 4 texels) are small
-// enough that rays landing near their start (most of a typical wall) descend in few steps, and that
-// climbs as it goes (start levels 0 to 4 measured on bench-wall: README, relief-exact).
-constexpr int kExactStartLevel = 2;
+// Where the view ray starts its descent by default: level 0, the texel it enters. Most rays of a
+// typical wall hit within a few texels of their start, and a ray that travels further climbs as it
+// leaves parent cells (start levels 0 to 4 measured on bench-wall: README, relief-exact).
+constexpr int kExactStartLevel = 0;
 
 struct TraversalRay {
   VF x0, y0;   // start, level-0 cell units

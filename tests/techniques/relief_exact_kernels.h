@@ -19,7 +19,7 @@ struct ExactSearchConfig {
   int step_cap = 128;
   int fallback_layers = 32;
   int refine_steps = 6;
-  int start_level = 2;  // height_field_traversal-inl.h's kExactStartLevel
+  int start_level = 0;  // height_field_traversal-inl.h's kExactStartLevel
   bool paired = false;  // two batches at a time, as the rasterizer shades them (ExactViewHitPair)
 };
 

@@ -183,7 +183,7 @@ TEST_CASE("relief-exact's step cap bounds the work on a hostile height map and f
   std::vector<ViewRay> rays = RandomRays(2000, 7, 0.05f);
   ExactSearchConfig config;
   config.scale = 0.2f;
-  config.step_cap = 16;
+  config.step_cap = 12;
   std::vector<ReferenceHit> refs;
   for (const ViewRay& r : rays) refs.push_back(ReferenceViewHit(field, {r.u, r.v}, {r.vx, r.vy, r.vz}));
   ForEachTarget([&] {
@@ -230,7 +230,7 @@ TEST_CASE("relief-exact's paired traversal finds exactly what the single one fin
     const MaxMipChain chain(*texture, false, ExactSurface::kBilinear);
     ExactSearchConfig single;
     single.scale = 0.2f;
-    single.step_cap = 16;
+    single.step_cap = 12;
     ExactSearchConfig paired = single;
     paired.paired = true;
     ForEachTarget([&] {
