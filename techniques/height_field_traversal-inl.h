@@ -132,11 +132,13 @@ HWY_INLINE CellAxis CellAlongPowerOfTwo(VF x, VF cell, VF inv_cell, VI shift) {
 // so the exit lies far beyond any t_max).
 struct ExitAxis {
   MF forward;
+  VF far_side;  // 1 where forward, else 0: the exit of [lo, lo + w) is lo + far_side w
   VF inv_d;
 };
 HWY_INLINE ExitAxis ExitAxisOf(VF d) {
   const DF df;
-  return ExitAxis{hn::Ge(d, hn::Zero(df)),
+  const MF forward = hn::Ge(d, hn::Zero(df));
+  return ExitAxis{forward, hn::IfThenElseZero(forward, hn::Set(df, 1.0f)),
                   hn::IfThenElse(hn::Eq(d, hn::Zero(df)), hn::Set(df, 3.0e38f), hn::Div(hn::Set(df, 1.0f), d))};
 }
 // Parameter t where the ray from x0 leaves [lo, hi].
@@ -145,10 +147,13 @@ HWY_INLINE VF ExitAlong(const ExitAxis& axis, VF x0, VF lo, VF hi) {
 }
 
 // A depth byte of a cell, unscaled (0..255): the traversal works in byte units of depth.
-HWY_INLINE VF DepthByte(VU cell, int shift) {
+template <int kShift>
+HWY_INLINE VF DepthByte(VU cell) {
   const DF df;
   const DI di;
-  return hn::ConvertTo(df, hn::BitCast(di, hn::And(hn::ShiftRightSame(cell, shift), hn::Set(DU(), 0xFFu))));
+  VU byte = hn::ShiftRight<kShift>(cell);
+  if constexpr (kShift < 24) byte = hn::And(byte, hn::Set(DU(), 0xFFu));
+  return hn::ConvertTo(df, hn::BitCast(di, byte));
 }
 
 // Depth at X on the level-0 surface, from the chain's level-0 cells: bilinear from the four corners,
@@ -255,7 +260,7 @@ class MaxMipTraversal {
     x_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dx, zero)), hn::Set(di, 1));
     y_forward_ = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(r.dy, zero)), hn::Set(di, 1));
     nudge_x_ = nudge_y_ = t_now_ = steps_ = zero;
-    root_a_ = root_b_ = root_c_ = root_dt_ = root_t_ = zero;
+    root_a_ = root_b_ = root_c_ = root_dt_ = zero;
     found_ = hn::FirstN(df, 0);
     level_ = hn::Min(hn::Set(di, start_level), top_);
     going_ = active;
@@ -267,7 +272,9 @@ class MaxMipTraversal {
   // Apart, a second traversal's advance can run while this one's fetch is in flight.
   struct Cell {
     VU bytes;
-    CellAxis cx, cy;
+    VI index_x, index_y;  // the cell's index inside its tile and level
+    VF fx, fy;            // the ray's offset from the cell's low corner, level-0 units
+    VF exit_x, exit_y;    // t where the ray leaves the cell's column, row
   };
   HWY_INLINE void Step() { Advance(Fetch()); }
 
@@ -277,23 +284,29 @@ class MaxMipTraversal {
     const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
     const VF cell = Exp2Level(level_, 1), inv_cell = Exp2Level(level_, -1);
     CellAxis cx, cy;
+    VF exit_x, exit_y;
     VI row;
     if (m_.power_of_two) {
       const VI shift_x = hn::Max(hn::Sub(log2_size_x_, level_), hn::Zero(di));
       const VI shift_y = hn::Max(hn::Sub(log2_size_y_, level_), hn::Zero(di));
       cx = CellAlongPowerOfTwo(hn::Add(x, nudge_x_), cell, inv_cell, shift_x);
       cy = CellAlongPowerOfTwo(hn::Add(y, nudge_y_), cell, inv_cell, shift_y);
+      // Cells are `cell` wide: the far side is one fused step from lo.
+      exit_x = hn::Mul(hn::Sub(hn::MulAdd(exit_x_.far_side, cell, cx.lo), r_.x0), exit_x_.inv_d);
+      exit_y = hn::Mul(hn::Sub(hn::MulAdd(exit_y_.far_side, cell, cy.lo), r_.y0), exit_y_.inv_d);
       row = cy.index << shift_x;
     } else {
       // Level k has ceil(W / 2^k) cells across (max_mip_chain.h); W 2^-k is exact in float.
       const VF level_w = hn::Ceil(hn::Mul(size_x_, inv_cell)), level_h = hn::Ceil(hn::Mul(size_y_, inv_cell));
       cx = CellAlong(hn::Add(x, nudge_x_), size_x_, inv_size_x_, cell, inv_cell, level_w, false);
       cy = CellAlong(hn::Add(y, nudge_y_), size_y_, inv_size_y_, cell, inv_cell, level_h, false);
+      exit_x = ExitAlong(exit_x_, r_.x0, cx.lo, cx.hi), exit_y = ExitAlong(exit_y_, r_.y0, cy.lo, cy.hi);
       row = hn::Mul(cy.index, hn::ConvertTo(di, level_w));
     }
     VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(row, cx.index));
     index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
-    return Cell{hn::GatherIndex(DU(), m_.cells, index), cx, cy};
+    return Cell{hn::GatherIndex(DU(), m_.cells, index), cx.index, cy.index, hn::Sub(x, cx.lo), hn::Sub(y, cy.lo),
+                exit_x, exit_y};
   }
 
   HWY_INLINE void Advance(const Cell& fetched) {
@@ -301,22 +314,19 @@ class MaxMipTraversal {
     const DI di;
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     const VF t = t_now_;
-    const VF x = hn::MulAdd(t, r_.dx, r_.x0), y = hn::MulAdd(t, r_.dy, r_.y0);
-    const CellAxis& cx = fetched.cx;
-    const CellAxis& cy = fetched.cy;
+    const VF fx = fetched.fx, fy = fetched.fy;
+    const VF exit_x = fetched.exit_x, exit_y = fetched.exit_y;
     const VU bytes = fetched.bytes;
-    const VF d00 = DepthByte(bytes, 0), d10 = DepthByte(bytes, 8);
-    const VF d01 = DepthByte(bytes, 16), d11 = DepthByte(bytes, 24);
+    const VF d00 = DepthByte<0>(bytes), d10 = DepthByte<8>(bytes);
+    const VF d01 = DepthByte<16>(bytes), d11 = DepthByte<24>(bytes);
 
     // Where the ray leaves the cell (or its end).
-    const VF exit_x = ExitAlong(exit_x_, r_.x0, cx.lo, cx.hi), exit_y = ExitAlong(exit_y_, r_.y0, cy.lo, cy.hi);
     const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r_.t_max), t);
     const VF dt = hn::Sub(t_out, t);
 
     // Inside the cell, F(tau) = z(t + tau) - d(X(t + tau)) = C + B tau + A tau^2: d is bilinear,
     // d00 + e fx + f fy + g fx fy, and fx, fy move linearly with tau. Coarse cells and texel-flat
     // texels have four equal bytes (e = f = g = 0): F is linear and the hit is where z reaches d.
-    const VF fx = hn::Sub(x, cx.lo), fy = hn::Sub(y, cy.lo);
     const VF e = hn::Sub(d10, d00), f = hn::Sub(d01, d00);
     const VF g = hn::Sub(hn::Add(d00, d11), hn::Add(d10, d01));
     const VF d_in = hn::MulAdd(hn::Mul(g, fx), fy, hn::MulAdd(f, fy, hn::MulAdd(e, fx, d00)));
@@ -346,7 +356,6 @@ class MaxMipTraversal {
     root_b_ = hn::IfThenElse(done, b, root_b_);
     root_c_ = hn::IfThenElse(done, c, root_c_);
     root_dt_ = hn::IfThenElse(done, dt, root_dt_);
-    root_t_ = hn::IfThenElse(done, t, root_t_);
 
     t_now_ = hn::IfThenElse(descend, hn::Add(t, tau_coarse), hn::IfThenElse(advance, t_out, t));
     // Advanced lanes sit on the boundary they crossed; a lane descending where it stands keeps its
@@ -362,8 +371,8 @@ class MaxMipTraversal {
     // leaves the parent: across the parent's far side, from an odd index moving up or an even one
     // moving down.
     const VI one_i = hn::Set(di, 1);
-    const MF parent_x = hn::RebindMask(df, hn::Eq(hn::And(cx.index, one_i), x_forward_));
-    const MF parent_y = hn::RebindMask(df, hn::Eq(hn::And(cy.index, one_i), y_forward_));
+    const MF parent_x = hn::RebindMask(df, hn::Eq(hn::And(fetched.index_x, one_i), x_forward_));
+    const MF parent_y = hn::RebindMask(df, hn::Eq(hn::And(fetched.index_y, one_i), y_forward_));
     const MF leaves_parent = hn::Or(hn::And(hn::Le(exit_x, t_out), parent_x), hn::And(hn::Le(exit_y, t_out), parent_y));
     level_ = hn::IfThenElse(hn::RebindMask(di, hn::And(advance, leaves_parent)),
                             hn::Min(hn::Add(level_, one_i), top_), level_);
@@ -376,7 +385,8 @@ class MaxMipTraversal {
   // The hit after the last Step(): lanes still going hit the step cap and take the fallback.
   HWY_INLINE TraversalHit Finish(int fallback_layers, int refine_steps) const {
     TraversalHit hit;
-    const VF hit_t = hn::Add(root_t_, CellRoot(root_a_, root_b_, root_c_, root_dt_));
+    // A finished lane's t_now_ stayed at the entry of the cell it hit.
+    const VF hit_t = hn::Add(t_now_, CellRoot(root_a_, root_b_, root_c_, root_dt_));
     // Found lanes end at their exact hit; the others where they stopped (t_max, or the capped
     // lanes' last safe point, where the fallback resumes).
     hit.t = hn::IfThenElse(found_, hit_t, t_now_);
@@ -398,7 +408,7 @@ class MaxMipTraversal {
   VI x_forward_, y_forward_;  // 1 on lanes whose ray moves towards +x (+y), else 0
   VF nudge_x_, nudge_y_;  // on lanes sitting on the boundary they just crossed
   VF t_now_;              // each lane's position along its ray, carried from one Step to the next
-  VF root_a_, root_b_, root_c_, root_dt_, root_t_;  // F and the cell entry of the lanes that found a hit
+  VF root_a_, root_b_, root_c_, root_dt_;  // F in the cell where each finished lane hit
   VF steps_;
   MF found_, going_;
   VI level_;
