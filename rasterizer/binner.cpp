@@ -1,5 +1,6 @@
 #include "rasterizer/binner.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "rasterizer/clipper.h"
@@ -16,7 +17,7 @@ void Binner::Reset(const BinnerConfig& config) {
   tile_lists_.resize(static_cast<size_t>(config.tiles_x) * config.tiles_y);
   // Rounded to 8 bytes so every record's int64 edge constants stay aligned.
   record_bytes_ = (TriangleSetupBytes(config.varying_count) + 7) & ~size_t{7};
-  arena_.clear();
+  arena_used_ = 0;  // the storage stays: records are written over, never zeroed
   submitted_ = 0;
   set_up_ = 0;
 }
@@ -37,16 +38,18 @@ void Binner::Add(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) 
 
 template <class SetupFn>
 void Binner::SetupAndBinWith(SetupFn setup) {
-  const size_t offset = arena_.size();
-  if (offset + record_bytes_ > kMaxArenaBytes) {
-    throw std::length_error("binner: a chunk exceeded 4 GiB of triangles");
+  const size_t offset = arena_used_;
+  if (offset + record_bytes_ > arena_.size()) {
+    if (offset + record_bytes_ > kMaxArenaBytes) {
+      throw std::length_error("binner: a chunk exceeded 4 GiB of triangles");
+    }
+    // Grown geometrically: a resize per triangle would zero every record first.
+    arena_.resize(std::min(std::max(2 * arena_.size(), offset + 64 * record_bytes_), kMaxArenaBytes));
   }
-  arena_.resize(offset + record_bytes_);
+  // Set up in place; a rejected triangle leaves the space to the next one.
   auto* record = reinterpret_cast<TriangleSetup*>(arena_.data() + offset);
-  if (!setup(*record)) {
-    arena_.resize(offset);
-    return;
-  }
+  if (!setup(*record)) return;
+  arena_used_ = offset + record_bytes_;
   Bin(offset);
 }
 

@@ -35,7 +35,7 @@ class Binner {
   // Triangles binned to `tile`, as byte offsets into Arena().
   const std::vector<uint32_t>& TileList(int tile) const { return tile_lists_[tile]; }
   const std::byte* Arena() const { return arena_.data(); }
-  size_t ArenaBytes() const { return arena_.size(); }
+  size_t ArenaBytes() const { return arena_used_; }
   size_t SubmittedTriangles() const { return submitted_; }
   size_t SetUpTriangles() const { return set_up_; }
 
@@ -49,7 +49,8 @@ class Binner {
 
   BinnerConfig config_;
   size_t record_bytes_ = 0;
-  std::vector<std::byte> arena_;
+  std::vector<std::byte> arena_;  // records in [0, arena_used_)
+  size_t arena_used_ = 0;
   std::vector<std::vector<uint32_t>> tile_lists_;
   std::vector<int> touched_tiles_;  // tiles with a non-empty list, to clear them cheaply
   size_t submitted_ = 0;

@@ -28,6 +28,22 @@ struct PlaneBuilder {
 // denormal w would make 1/w itself overflow float. Real projections keep w >= the near distance.
 constexpr double kMaxInverseW = 0x1p64;
 
+// Boxes of up to this many pixels are tested pixel by pixel in setup.
+constexpr int64_t kCentreTestPixels = 4;
+
+bool CoversACentre(const EdgeFunction (&edges)[3], int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y) {
+  for (int64_t y = min_y; y <= max_y; ++y) {
+    for (int64_t x = min_x; x <= max_x; ++x) {
+      const int px = static_cast<int>(x), py = static_cast<int>(y);
+      if (EvaluateEdge(edges[0], px, py) >= 0 && EvaluateEdge(edges[1], px, py) >= 0 &&
+          EvaluateEdge(edges[2], px, py) >= 0) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool ProjectVertex(const ClipVertex& v, const Viewport& vp, ScreenVertex& out) {
@@ -97,6 +113,10 @@ bool SetupProjectedTriangle(const ScreenVertex& p0, const ScreenVertex& p1, cons
     e.c = -(a * p.x + b * p.y) - (IsTopLeft(a, b) ? 0 : 1);
     if (std::abs(a) + std::abs(b) < kInt32EdgeStepLimit) out.int32_edges |= 1 << i;
   }
+  // Micro-triangles (a displaced surface diced finer than its pixels) mostly cover no pixel centre
+  // although their box holds one: test the few candidates before building the planes and binning.
+  const bool small = (max_x - min_x + 1) * (max_y - min_y + 1) <= kCentreTestPixels;
+  if (small && !CoversACentre(out.edges, min_x, min_y, max_x, max_y)) return false;
   out.min_x = static_cast<int16_t>(min_x);
   out.min_y = static_cast<int16_t>(min_y);
   out.max_x = static_cast<int16_t>(max_x);

@@ -1,7 +1,8 @@
 // Triangle setup: turns a clipped clip-space triangle into what the tile rasterizer consumes —
 // fixed-point edge functions with the top-left rule folded in, a pixel bounding box, and float plane
 // equations for depth, 1/w and varying/w (perspective-correct interpolation). Rejects zero-area,
-// back-facing (when culled), off-screen and non-finite triangles. Never allocates.
+// back-facing (when culled), off-screen and non-finite triangles, and small ones that cover no
+// pixel centre. Never allocates.
 #pragma once
 
 #include <cstdint>

@@ -336,7 +336,35 @@ struct MicroVertexBuilder {
   }
 };
 
-thread_local PatchTessellation tls_pattern;
+// The last pattern a thread tessellated, kept for the next patch: uniform dicing asks for the same
+// one every time, adaptive dicing often for its neighbour's.
+class PatternCache {
+ public:
+  const PatchTessellation& Triangle(const std::array<int, 3>& outer, int inner) {
+    const Key key{false, outer, inner};
+    if (!(valid_ && key == key_)) TessellateTriangle(outer, inner, pattern_);
+    key_ = key, valid_ = true;
+    return pattern_;
+  }
+  const PatchTessellation& Quad(int level) {
+    const Key key{true, {level, level, level}, level};
+    if (!(valid_ && key == key_)) TessellateQuad(level, pattern_);
+    key_ = key, valid_ = true;
+    return pattern_;
+  }
+
+ private:
+  struct Key {
+    bool quad;
+    std::array<int, 3> outer;
+    int inner;
+    bool operator==(const Key&) const = default;
+  };
+  PatchTessellation pattern_;
+  Key key_{};
+  bool valid_ = false;
+};
+thread_local PatternCache tls_patterns;
 thread_local std::vector<ClipVertex> tls_vertices;
 thread_local std::vector<uint32_t> tls_triangles;
 
@@ -532,7 +560,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   const PatchPlan& plan = plans_[patch];
   const std::array<int, 3> outer = {plan.outer[0], plan.outer[1], plan.outer[2]};
   const int inner = plan.inner;
-  TessellateTriangle(outer, inner, tls_pattern);
+  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   // Height mip: the bench's fixed level, or the level whose texel matches the micro-edge. Every
@@ -554,9 +582,9 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   } else {
     edge_lod[0] = edge_lod[1] = edge_lod[2] = settings_.height_lod;
   }
-  vertices.resize(tls_pattern.points.size());
-  for (size_t i = 0; i < tls_pattern.points.size(); ++i) {
-    const PatchPoint& p = tls_pattern.points[i];
+  vertices.resize(pattern.points.size());
+  for (size_t i = 0; i < pattern.points.size(); ++i) {
+    const PatchPoint& p = pattern.points[i];
     ClipVertex& v = vertices[i];
     glm::vec3 grad_u(0.0f), grad_v(0.0f);
     if (p.corner >= 0) {
@@ -589,7 +617,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
       builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), grad_u, grad_v, uv, lod), v);
     }
   }
-  triangles = tls_pattern.triangles;
+  triangles = pattern.triangles;
 }
 
 glm::vec2 DisplacedSurfaceSource::UvOf(uint32_t index) const {
@@ -605,13 +633,13 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
                                       std::vector<uint32_t>& triangles) const {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
   const int level = plans_[triangles_.size() / 3 + patch].inner;
-  TessellateQuad(level, tls_pattern);
+  const PatchTessellation& pattern = tls_patterns.Quad(level);
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   const float lod = settings_.height_lod >= 0.0f ? settings_.height_lod : 0.0f;
-  vertices.resize(tls_pattern.points.size());
-  for (size_t i = 0; i < tls_pattern.points.size(); ++i) {
-    const float u = tls_pattern.points[i].barycentric.x, v = tls_pattern.points[i].barycentric.y;
+  vertices.resize(pattern.points.size());
+  for (size_t i = 0; i < pattern.points.size(); ++i) {
+    const float u = pattern.points[i].barycentric.x, v = pattern.points[i].barycentric.y;
     // bench-spec TES: mix(mix(a0, a1, u), mix(a3, a2, u), v).
     const float weights[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
     ClipVertex& vertex = vertices[i];
@@ -623,7 +651,7 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
       builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(vertex), grad_u, grad_v, uv, lod), vertex);
     }
   }
-  triangles = tls_pattern.triangles;
+  triangles = pattern.triangles;
 }
 
 }  // namespace knurl

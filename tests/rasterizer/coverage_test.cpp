@@ -104,6 +104,40 @@ TEST_CASE("a jittered grid of shared-edge triangles covers its square exactly on
   }
 }
 
+TEST_CASE("a grid of micro-triangles covers its square exactly once, and setup keeps only those covering a pixel",
+          "[coverage]") {
+  // Cells of 0.3 px (a displaced surface diced finer than its pixels): setup drops the triangles
+  // whose small box holds no covered pixel centre before binning them; a wrong drop leaves a hole.
+  const int w = 64, h = 48;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> offset(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    const double x0 = 10 + offset(rng), y0 = 10 + offset(rng), size = 24;
+    const std::vector<ClipVertex> grid = JitteredGrid(x0, y0, size, 80, rng, w, h);
+    const auto counts = CountCoverage(grid, w, h);
+    int mismatches = 0, inside_pixels = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        const bool inside = px > x0 && px < x0 + size && py > y0 && py < y0 + size;
+        inside_pixels += inside;
+        mismatches += counts[y * w + x] != (inside ? 1u : 0u);
+      }
+    }
+    int kept = 0;
+    for (size_t t = 0; t < grid.size(); t += 3) {
+      alignas(8) std::byte storage[TriangleSetupBytes(0)];
+      auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
+      kept += SetupTriangle(grid[t], grid[t + 1], grid[t + 2], 0, {w, h}, CullMode::kNone, setup);
+    }
+    INFO("trial " << trial << ": " << kept << " of " << grid.size() / 3 << " triangles kept for " << inside_pixels
+                  << " pixels");
+    REQUIRE(mismatches == 0);
+    // Each kept triangle covers a pixel of its own (pixels are covered once).
+    CHECK(kept <= inside_pixels);
+  }
+}
+
 TEST_CASE("top-left rule on edges through pixel centres", "[coverage]") {
   const int w = 16, h = 16;
   SECTION("horizontal and vertical edges: a square covers pixels with left/top centres only") {
