@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "rasterizer/clipper.h"
+#include "rasterizer/triangle_filter.h"
 
 namespace knurl {
 
@@ -75,18 +76,29 @@ void Binner::Bin(size_t offset) {
 }
 
 void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const uint32_t> triangles) {
-  constexpr uint8_t kNotProjectable = 0x80;
+  constexpr uint32_t kNotProjectable = 0x80;
   outcodes_.resize(vertices.size());
   projected_.resize(vertices.size());
+  fixed_x_.resize(vertices.size());
+  fixed_y_.resize(vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) {
-    uint8_t code = ClipOutcode(vertices[i], config_.guard_band);
+    uint32_t code = ClipOutcode(vertices[i], config_.guard_band);
     if (code == 0 && !ProjectVertex(vertices[i], config_.viewport, projected_[i])) code = kNotProjectable;
     outcodes_[i] = code;
+    // Projected positions are inside the guard band (|x| < 2^23), so they fit int32.
+    fixed_x_[i] = code == 0 ? static_cast<int32_t>(projected_[i].x) : 0;
+    fixed_y_[i] = code == 0 ? static_cast<int32_t>(projected_[i].y) : 0;
   }
-  for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
+  const size_t triangle_count = triangles.size() / 3;
+  submitted_ += triangle_count;
+  kept_.resize(triangle_count);
+  const size_t kept = FilterTriangles({fixed_x_.data(), fixed_y_.data(), outcodes_.data(), triangles.data(),
+                                       triangle_count, config_.viewport, config_.cull},
+                                      kept_.data());
+  for (size_t k = 0; k < kept; ++k) {
+    const size_t t = 3 * size_t{kept_[k]};
     const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
-    ++submitted_;
-    const uint8_t all = outcodes_[a] & outcodes_[b] & outcodes_[c] & ~kNotProjectable;
+    const uint32_t all = outcodes_[a] & outcodes_[b] & outcodes_[c] & ~kNotProjectable;
     if (all != 0) continue;  // outside one plane entirely
     if ((outcodes_[a] | outcodes_[b] | outcodes_[c]) == 0) {
       SetupAndBinWith([&](TriangleSetup& out) {

@@ -29,7 +29,8 @@ class Binner {
 
   void Add(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c);
   // An indexed batch (e.g. one tessellated patch): vertices are classified against the clip
-  // planes and projected once each; only triangles that cross a plane go through the clipper.
+  // planes and projected once each, the triangles filtered in SIMD (triangle_filter.h); only
+  // triangles that cross a plane go through the clipper.
   void AddIndexed(std::span<const ClipVertex> vertices, std::span<const uint32_t> triangles);
 
   // Triangles binned to `tile`, as byte offsets into Arena().
@@ -45,7 +46,9 @@ class Binner {
   template <class SetupFn>
   void SetupAndBinWith(SetupFn setup);
   std::vector<ScreenVertex> projected_;
-  std::vector<uint8_t> outcodes_;
+  std::vector<int32_t> fixed_x_, fixed_y_;  // projected_ positions as the triangle filter reads them
+  std::vector<uint32_t> outcodes_;
+  std::vector<uint32_t> kept_;  // triangles of an indexed batch past the filter
 
   BinnerConfig config_;
   size_t record_bytes_ = 0;

@@ -6,10 +6,6 @@
 namespace knurl {
 namespace {
 
-// D3D/OpenGL top-left rule for our orientation (positive area with y down): a left edge goes up
-// (a > 0), a top edge is horizontal and goes right (a == 0, b > 0).
-bool IsTopLeft(int64_t a, int64_t b) { return a > 0 || (a == 0 && b > 0); }
-
 struct PlaneBuilder {
   double x0, y0, e1x, e1y, e2x, e2y, inv_area;
   double ref_x, ref_y;
@@ -79,39 +75,22 @@ bool SetupTriangle(const ClipVertex& cv0, const ClipVertex& cv1, const ClipVerte
 bool SetupProjectedTriangle(const ScreenVertex& p0, const ScreenVertex& p1, const ScreenVertex& p2,
                             int varying_count, const Viewport& viewport, CullMode cull, TriangleSetup& out) {
   ScreenVertex v[3] = {p0, p1, p2};
-  const int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+  const int64_t area2 = DoubleArea(v[0], v[1], v[2]);
   if (area2 == 0) return false;
-  // Counter-clockwise in OpenGL window coordinates (y up) is negative area with y down.
   const bool front_facing = area2 < 0;
   if ((cull == CullMode::kBack && !front_facing) || (cull == CullMode::kFront && front_facing)) {
     return false;
   }
   if (area2 < 0) std::swap(v[1], v[2]);
 
-  const int64_t min_fx = std::min({v[0].x, v[1].x, v[2].x});
-  const int64_t max_fx = std::max({v[0].x, v[1].x, v[2].x});
-  const int64_t min_fy = std::min({v[0].y, v[1].y, v[2].y});
-  const int64_t max_fy = std::max({v[0].y, v[1].y, v[2].y});
-  // Pixel x is a candidate when its centre 256 x + 128 lies in [min_fx, max_fx].
-  auto ceil_div = [](int64_t n, int64_t d) { return n >= 0 ? (n + d - 1) / d : -((-n) / d); };
-  auto floor_div = [](int64_t n, int64_t d) { return n >= 0 ? n / d : -((-n + d - 1) / d); };
-  const int64_t min_x = std::max<int64_t>(ceil_div(min_fx - 128, kSubpixelOne), 0);
-  const int64_t min_y = std::max<int64_t>(ceil_div(min_fy - 128, kSubpixelOne), 0);
-  const int64_t max_x = std::min<int64_t>(floor_div(max_fx - 128, kSubpixelOne), viewport.width - 1);
-  const int64_t max_y = std::min<int64_t>(floor_div(max_fy - 128, kSubpixelOne), viewport.height - 1);
+  const PixelBox box = PixelBoxOf(v[0], v[1], v[2], viewport);
+  const int64_t min_x = box.min_x, min_y = box.min_y, max_x = box.max_x, max_y = box.max_y;
   if (min_x > max_x || min_y > max_y) return false;
 
   out.int32_edges = 0;
   for (int i = 0; i < 3; ++i) {
-    const ScreenVertex& p = v[i];
-    const ScreenVertex& q = v[(i + 1) % 3];
-    const int64_t a = p.y - q.y;
-    const int64_t b = q.x - p.x;
-    EdgeFunction& e = out.edges[i];
-    e.a = static_cast<int32_t>(a);
-    e.b = static_cast<int32_t>(b);
-    e.c = -(a * p.x + b * p.y) - (IsTopLeft(a, b) ? 0 : 1);
-    if (std::abs(a) + std::abs(b) < kInt32EdgeStepLimit) out.int32_edges |= 1 << i;
+    out.edges[i] = EdgeFrom(v[i], v[(i + 1) % 3]);
+    if (std::abs(out.edges[i].a) + std::abs(out.edges[i].b) < kInt32EdgeStepLimit) out.int32_edges |= 1 << i;
   }
   // Micro-triangles (a displaced surface diced finer than its pixels) mostly cover no pixel centre
   // although their box holds one: test the few candidates before building the planes and binning.

@@ -5,6 +5,7 @@
 // pixel centre. Never allocates.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "rasterizer/clip_vertex.h"
@@ -61,6 +62,41 @@ struct ScreenVertex {
   const float* varyings;
 };
 
+// Edge value at the centre of pixel (x, y), exactly.
+inline int64_t EvaluateEdge(const EdgeFunction& e, int x, int y) {
+  return int64_t{e.a} * (int64_t{x} * 256 + 128) + int64_t{e.b} * (int64_t{y} * 256 + 128) + e.c;
+}
+
+// Inclusive range of pixels whose centres 256 x + 128 lie in the snapped bounding box, clamped to
+// the viewport (empty: min > max). Arithmetic shifts round down, so (n + 255) >> 8 rounds up.
+struct PixelBox {
+  int64_t min_x, min_y, max_x, max_y;
+};
+inline PixelBox PixelBoxOf(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2,
+                           const Viewport& viewport) {
+  static_assert(kSubpixelBits == 8);
+  const int64_t min_fx = std::min({v0.x, v1.x, v2.x}), max_fx = std::max({v0.x, v1.x, v2.x});
+  const int64_t min_fy = std::min({v0.y, v1.y, v2.y}), max_fy = std::max({v0.y, v1.y, v2.y});
+  return {std::max<int64_t>((min_fx - 128 + 255) >> 8, 0), std::max<int64_t>((min_fy - 128 + 255) >> 8, 0),
+          std::min<int64_t>((max_fx - 128) >> 8, viewport.width - 1),
+          std::min<int64_t>((max_fy - 128) >> 8, viewport.height - 1)};
+}
+
+// Twice the signed area in sub-pixel units, y down: negative for counter-clockwise in OpenGL
+// window coordinates (front-facing by default).
+inline int64_t DoubleArea(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2) {
+  return (v1.x - v0.x) * (v2.y - v0.y) - (v2.x - v0.x) * (v1.y - v0.y);
+}
+
+// The edge function of p -> q, an edge of a triangle with positive area (y down), with the top-left
+// bias: E >= 0 inside. D3D/OpenGL top-left rule for this orientation: a left edge
+// goes up (a > 0), a top edge is horizontal and goes right (a == 0, b > 0).
+inline EdgeFunction EdgeFrom(const ScreenVertex& p, const ScreenVertex& q) {
+  const int64_t a = p.y - q.y, b = q.x - p.x;
+  const bool top_left = a > 0 || (a == 0 && b > 0);
+  return {static_cast<int32_t>(a), static_cast<int32_t>(b), -(a * p.x + b * p.y) - (top_left ? 0 : 1)};
+}
+
 // Viewport transform and snapping; false for w <= 0, w < 2^-64 (1/w would overflow the float
 // planes), non-finite values or positions outside the guard band (the clipper keeps those away).
 bool ProjectVertex(const ClipVertex& v, const Viewport& viewport, ScreenVertex& out);
@@ -74,9 +110,5 @@ bool SetupProjectedTriangle(const ScreenVertex& v0, const ScreenVertex& v1, cons
 bool SetupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2,
                    int varying_count, const Viewport& viewport, CullMode cull, TriangleSetup& out);
 
-// Edge value at the centre of pixel (x, y), exactly.
-inline int64_t EvaluateEdge(const EdgeFunction& e, int x, int y) {
-  return int64_t{e.a} * (int64_t{x} * 256 + 128) + int64_t{e.b} * (int64_t{y} * 256 + 128) + e.c;
-}
 
 }  // namespace knurl

@@ -1,0 +1,86 @@
+#include "rasterizer/triangle_filter.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "rasterizer/triangle_filter.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace knurl {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Lanes whose edge vectors are shorter than this many sub-pixels (8 pixels) are decided in int32:
+// areas and edge values stay below 2^24. Longer triangles are kept for setup to decide.
+constexpr int32_t kSmallEdge = 1 << 11;
+
+size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
+  const hn::ScalableTag<int32_t> di;
+  const hn::RebindToUnsigned<decltype(di)> du;
+  using VI = hn::Vec<decltype(di)>;
+  using MI = hn::Mask<decltype(di)>;
+  const size_t n = hn::Lanes(di);
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1);
+  const VI last_x = hn::Set(di, in.viewport.width - 1), last_y = hn::Set(di, in.viewport.height - 1);
+  const VI half = hn::Set(di, 128), round_up = hn::Set(di, 255), small = hn::Set(di, kSmallEdge);
+  size_t count = 0, t = 0;
+  for (; t + n <= in.triangle_count; t += n) {
+    hn::Vec<decltype(du)> ia, ib, ic;
+    hn::LoadInterleaved3(du, in.indices + 3 * t, ia, ib, ic);
+    const VI a = hn::BitCast(di, ia), b = hn::BitCast(di, ib), c = hn::BitCast(di, ic);
+    const VI codes = hn::Or(hn::Or(hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), a),
+                                   hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), b)),
+                            hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), c));
+    const VI x0 = hn::GatherIndex(di, in.x, a), y0 = hn::GatherIndex(di, in.y, a);
+    const VI x1 = hn::GatherIndex(di, in.x, b), y1 = hn::GatherIndex(di, in.y, b);
+    const VI x2 = hn::GatherIndex(di, in.x, c), y2 = hn::GatherIndex(di, in.y, c);
+    const VI dx1 = hn::Sub(x1, x0), dy1 = hn::Sub(y1, y0), dx2 = hn::Sub(x2, x0), dy2 = hn::Sub(y2, y0);
+    const VI longest = hn::Max(hn::Max(hn::Abs(dx1), hn::Abs(dy1)), hn::Max(hn::Abs(dx2), hn::Abs(dy2)));
+    const MI large = hn::Gt(longest, hn::Sub(small, one));  // Highway 1.0 has no integer Ge
+    const VI area2 = hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dx2, dy1));
+    const MI front = hn::Lt(area2, zero);
+    MI culled = hn::Eq(area2, zero);
+    if (in.cull == CullMode::kBack) culled = hn::Or(culled, hn::Not(front));
+    if (in.cull == CullMode::kFront) culled = hn::Or(culled, front);
+    const VI min_x = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(x0, x1), x2), half), round_up)), zero);
+    const VI min_y = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(y0, y1), y2), half), round_up)), zero);
+    const VI max_x = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(x0, x1), x2), half)), last_x);
+    const VI max_y = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(y0, y1), y2), half)), last_y);
+    const MI empty = hn::Or(hn::Gt(min_x, max_x), hn::Gt(min_y, max_y));
+    const MI one_pixel = hn::And(hn::Eq(min_x, max_x), hn::Eq(min_y, max_y));
+    // Positive orientation (y down): a front-facing triangle's v1 and v2 trade places.
+    const VI p1x = hn::IfThenElse(front, x2, x1), p1y = hn::IfThenElse(front, y2, y1);
+    const VI p2x = hn::IfThenElse(front, x1, x2), p2y = hn::IfThenElse(front, y1, y2);
+    // The box's pixel centre, sub-pixel units.
+    const VI cx = hn::Add(hn::ShiftLeft<8>(min_x), half), cy = hn::Add(hn::ShiftLeft<8>(min_y), half);
+    // EdgeFrom(p, q) at the centre: (py - qy)(cx - px) + (qx - px)(cy - py) - (top-left ? 0 : 1).
+    const auto inside = [&](VI px, VI py, VI qx, VI qy) {
+      const VI ea = hn::Sub(py, qy), eb = hn::Sub(qx, px);
+      const MI top_left = hn::Or(hn::Gt(ea, zero), hn::And(hn::Eq(ea, zero), hn::Gt(eb, zero)));
+      const VI value = hn::Add(hn::Mul(ea, hn::Sub(cx, px)), hn::Mul(eb, hn::Sub(cy, py)));
+      return hn::Gt(hn::Sub(value, hn::IfThenZeroElse(top_left, one)), hn::Set(di, -1));
+    };
+    const MI covers = hn::And(hn::And(inside(x0, y0, p1x, p1y), inside(p1x, p1y, p2x, p2y)), inside(p2x, p2y, x0, y0));
+    const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(one_pixel), covers));
+    const MI keep = hn::Or(hn::Or(hn::Ne(codes, zero), large), drawable);
+    count += hn::CompressBlendedStore(hn::Add(hn::Iota(di, 0), hn::Set(di, static_cast<int32_t>(t))), keep, di,
+                               reinterpret_cast<int32_t*>(kept) + count);
+  }
+  for (; t < in.triangle_count; ++t) kept[count++] = static_cast<uint32_t>(t);  // setup decides
+  return count;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace knurl
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace knurl {
+HWY_EXPORT(FilterTrianglesImpl);
+
+size_t FilterTriangles(const TriangleFilterInput& in, uint32_t* kept) {
+  return HWY_DYNAMIC_DISPATCH(FilterTrianglesImpl)(in, kept);
+}
+
+}  // namespace knurl
+#endif

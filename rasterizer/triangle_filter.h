@@ -1,0 +1,32 @@
+// The first look at an indexed batch of projected triangles (a diced patch: hundreds of
+// micro-triangles, most smaller than a pixel), 16 at a time in SIMD: drops those that triangle
+// setup would reject for their own sake — zero area, culled, no pixel centre in the box, or a
+// one-pixel box whose centre they miss — without its branches, so setup sees only the few that may
+// draw. It keeps, for setup to decide, triangles with an edge of 8 pixels or more (it decides in
+// int32) and the last triangles of a batch that fill no whole vector.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "rasterizer/triangle_setup.h"
+
+namespace knurl {
+
+struct TriangleFilterInput {
+  const int32_t* x;          // per vertex: snapped sub-pixel position (ScreenVertex x, y) ...
+  const int32_t* y;
+  const uint32_t* outcodes;  // ... valid where the outcode is 0 (clip planes, or not projectable)
+  const uint32_t* indices;   // three per triangle
+  size_t triangle_count;
+  Viewport viewport;
+  CullMode cull;
+};
+
+// Writes the numbers of the triangles to keep, in order, to `kept` (room for triangle_count) and
+// returns how many: every triangle with a vertex whose outcode is not 0 (the caller clips or
+// rejects it), and of the others all but those setup would reject for the reasons above (and the
+// exceptions above kept).
+size_t FilterTriangles(const TriangleFilterInput& in, uint32_t* kept);
+
+}  // namespace knurl
