@@ -16,11 +16,6 @@ namespace {
 constexpr size_t kMicroTrianglesPerChunk = 16384;
 
 float TexelHeight(const TextureLevel& level, WrapMode wrap, int x, int y) {
-  const bool power_of_two = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
-  if (wrap == WrapMode::kRepeat && power_of_two) {  // the common case: masks, no division
-    return static_cast<float>(level.texels[static_cast<size_t>(y & (level.height - 1)) * level.width +
-                                           (x & (level.width - 1))] & 0xFFu) * (1.0f / 255.0f);
-  }
   auto wrap_index = [wrap](int i, int n) {
     switch (wrap) {
       case WrapMode::kRepeat: return ((i % n) + n) % n;
@@ -41,11 +36,24 @@ float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
   if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return 0.0f;
   const float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
   const float fx = x - fx0, fy = y - fy0;
-  const float top = TexelHeight(level, wrap, x0, y0) * (1 - fx) + TexelHeight(level, wrap, x0 + 1, y0) * fx;
-  const float bottom = TexelHeight(level, wrap, x0, y0 + 1) * (1 - fx) + TexelHeight(level, wrap, x0 + 1, y0 + 1) * fx;
-  return top * (1 - fy) + bottom * fy;
+  const auto blend = [&](float h00, float h10, float h01, float h11) {
+    return (h00 * (1 - fx) + h10 * fx) * (1 - fy) + (h01 * (1 - fx) + h11 * fx) * fy;
+  };
+  // Wrapped coordinates can be far outside the texture (|uv| up to 2^24 is still exact here).
+  const int64_t x0 = static_cast<int64_t>(fx0), y0 = static_cast<int64_t>(fy0);
+  const bool power_of_two = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
+  if (wrap == WrapMode::kRepeat && power_of_two) {  // every bench texture: masks, no division
+    const int64_t mask_x = level.width - 1, mask_y = level.height - 1;
+    const auto at = [&](int64_t tx, int64_t ty) {
+      const uint32_t texel = level.texels[static_cast<size_t>(ty & mask_y) * level.width + static_cast<size_t>(tx & mask_x)];
+      return static_cast<float>(texel & 0xFFu) * (1.0f / 255.0f);
+    };
+    return blend(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1));
+  }
+  const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
+  return blend(TexelHeight(level, wrap, ix, iy), TexelHeight(level, wrap, ix + 1, iy), TexelHeight(level, wrap, ix, iy + 1),
+               TexelHeight(level, wrap, ix + 1, iy + 1));
 }
 
 // Lexicographic order of positions: both triangles sharing an edge (even across a UV seam, where
