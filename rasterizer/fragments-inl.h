@@ -45,18 +45,20 @@ HWY_INLINE VF Ddy(VF v) {
   return hn::DupEven(BroadcastQuadPair(hn::Sub(hn::Shuffle1032(v), v)));
 }
 
-// The fragments of one batch. Varyings are interpolated only when asked for.
+// The fragments of one batch. Varyings are interpolated only when asked for, from the triangle's
+// planes; a batch packed from quads of several triangles carries them interpolated instead.
 struct Fragments {
   VF x, y;      // pixel centres, screen space (y down)
   VF depth;     // interpolated window depth in [0, 1]
   VF w;         // clip-space w, for perspective-correct interpolation
-  VF rel_x, rel_y;  // pixel centre minus the triangle's reference point
+  VF rel_x, rel_y;  // pixel centre minus the triangle's reference point (with `planes`)
   MF active;    // covered, inside the viewport, passed the early depth test
-  const Plane* planes;
-  bool front_facing;
+  const Plane* planes;             // the triangle's, or nullptr when ...
+  const VF* varyings = nullptr;    // ... these hold every varying, interpolated
 
   // Varying k, perspective-correct: (varying/w interpolated linearly in screen space) * w.
   HWY_INLINE VF Varying(int k) const {
+    if (varyings) return varyings[k];
     const DF d;
     const Plane& p = planes[k];
     return hn::Mul(hn::MulAdd(hn::Set(d, p.dy), rel_y, hn::MulAdd(hn::Set(d, p.dx), rel_x, hn::Set(d, p.c))), w);

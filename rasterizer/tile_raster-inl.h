@@ -9,17 +9,18 @@
 //     explicit F(const void* params);
 //     void operator()(const Fragments& in, FragmentOutput& out) const;
 //   };
-// The partly covered batches of a triangle are packed quad by quad into full ones
-// (BatchShader::Pack: small triangles cover few quads of a 4x4 block), shaded once and written back
-// per quad. A functor may also shade several batches at once (relief-exact interleaves the
-// traversals of two): it declares
+// Functors read varyings through Fragments::Varying only. Partly covered batches are packed quad by
+// quad into full ones (BatchShader::Pack: small triangles cover few quads of a 4x4 block; a packed
+// batch takes quads of successive triangles, with their varyings interpolated), shaded once and
+// written back per quad. A functor may also shade several batches at once (relief-exact
+// interleaves the traversals of two): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
-// and the tile raster collects up to G batches (full or packed), shades them, then writes them. A
-// batch joins the group only if it shares no pixel with the batches already in it (batches of one
-// triangle never do; small triangles fill a group from several); otherwise the group is shaded and
-// written first, before the new batch's early depth test reads the depth buffer. Either way the
-// frame is the one batches shaded in order would give.
+// and the tile raster collects up to G batches (full or packed), shades them, then writes them.
+// A pending packed batch or group takes a new batch only if they share no pixel (batches of one
+// triangle never do); otherwise it is shaded and written first, before the new batch's early
+// depth test reads the depth buffer. Either way the frame is the one batches shaded in order would
+// give.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -174,7 +175,7 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
-// Shades batches as they come: full ones at once, the partly covered quads of a triangle packed
+// Shades batches as they come: full ones at once, the partly covered quads of triangles packed
 // into full batches, and, for functors that take groups, up to kGroupBatches of those at a time
 // (see the header).
 template <class Functor>
@@ -185,9 +186,10 @@ class BatchShader {
   // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: a
   // collected batch with one of its pixels must be written first.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
+    if (packed_.quads == 0 && count_ == 0) return;
+    const uint32_t cover_lanes = LaneBits(cover);
+    if (packed_.quads != 0 && SharesPixel(packed_, pixel_offset, cover_lanes)) ShadePacked();
     if constexpr (kGroup > 1) {
-      if (count_ == 0) return;
-      const uint32_t cover_lanes = LaneBits(cover);
       for (size_t i = 0; i < count_; ++i) {
         if (SharesPixel(pending_[i], pixel_offset, cover_lanes)) {
           ShadeGroup();
@@ -197,7 +199,9 @@ class BatchShader {
     }
   }
 
-  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset) {
+  // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
+  // quads are packed).
+  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count) {
     const uint32_t lanes = LaneBits(in.active);
     const uint32_t quads = QuadsOf(lanes);
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
@@ -209,12 +213,18 @@ class BatchShader {
       whole.quad_offset[0] = pixel_offset;
       Shade(in, whole);
     } else {
-      Pack(in, old_depth, pixel_offset, quads);
+      Pack(in, old_depth, pixel_offset, lanes, quads, varying_count);
     }
   }
 
-  // Called after each triangle: packed quads share the triangle's planes.
-  HWY_INLINE void EndTriangle() { ShadePacked(); }
+  // After each triangle: a part-filled packed batch still reading the triangle's planes takes its
+  // varyings interpolated, to go on with the next triangle's quads.
+  HWY_INLINE void EndTriangle(int varying_count) {
+    if (packed_.quads == 0 || packed_in_.varyings) return;
+    for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
+    packed_in_.planes = nullptr, packed_in_.varyings = packed_varyings_;
+    packed_varying_count_ = varying_count;  // one draw: every triangle has the same count
+  }
 
   // Shades and writes what was collected; called at the end of the tile.
   HWY_INLINE void Flush() {
@@ -268,6 +278,10 @@ class BatchShader {
     } else {
       FragmentBatch& b = batches_[count_];
       b.in = in;
+      if (in.varyings) {  // a packed batch: the next one is packed into packed_varyings_
+        std::copy(in.varyings, in.varyings + packed_varying_count_, group_varyings_[count_]);
+        b.in.varyings = group_varyings_[count_];
+      }
       b.out.keep = in.active;
       pending_[count_] = where;
       if (++count_ == kGroup) ShadeGroup();
@@ -292,10 +306,15 @@ class BatchShader {
   }
 
   // Small triangles cover few quads of each 4x4 block: their active quads are packed into full
-  // batches (quads keep their 2x2 lanes, so derivatives are unchanged) and written back quad by quad.
-  HWY_INLINE void Pack(const Fragments& in, VF old_depth, size_t pixel_offset, uint32_t quads) {
+  // batches (quads keep their 2x2 lanes, so derivatives are unchanged) and written back quad by
+  // quad. A batch left part-filled by a triangle takes the next triangle's quads too (EndTriangle):
+  // from then on its varyings are carried interpolated, and the quads joining it bring theirs.
+  HWY_INLINE void Pack(const Fragments& in, VF old_depth, size_t pixel_offset, uint32_t lanes, uint32_t quads,
+                       int varying_count) {
     const DF df;
     const DI di;
+    VF source_varyings[kMaxVaryings];
+    bool source_interpolated = false;
     for (size_t q = 0; q < kQuads; ++q) {
       if (!(quads & (1u << q))) continue;
       const size_t j = packed_.quads;
@@ -306,13 +325,21 @@ class BatchShader {
       const auto move = hn::IndicesFromVec(df, hn::IfThenElse(into_i, hn::Add(lane, shift), lane));
       const MF into = hn::RebindMask(df, into_i);
       const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
-      if (j == 0) packed_in_ = in, packed_.old_depth = old_depth;
+      if (j == 0) packed_in_ = in, packed_.old_depth = old_depth, packed_.lanes = 0;  // the triangle's planes
       packed_in_.x = take(packed_in_.x, in.x), packed_in_.y = take(packed_in_.y, in.y);
       packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
       packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
       packed_.old_depth = take(packed_.old_depth, old_depth);
       packed_in_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_in_.active), hn::VecFromMask(df, in.active)));
       if (j == 0) packed_in_.active = hn::And(packed_in_.active, into);  // quads not filled yet stay off
+      if (packed_in_.varyings) {  // the batch holds an earlier triangle's quads
+        if (!source_interpolated) {
+          for (int k = 0; k < varying_count; ++k) source_varyings[k] = in.Varying(k);
+          source_interpolated = true;
+        }
+        for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], source_varyings[k]);
+      }
+      packed_.lanes |= ((lanes >> (4 * q)) & 0xFu) << (4 * j);
       packed_.quad_offset[j] = pixel_offset + 4 * q;
       if (++packed_.quads == kQuads) ShadePacked();
     }
@@ -320,7 +347,6 @@ class BatchShader {
 
   HWY_INLINE void ShadePacked() {
     if (kQuads == 1 || packed_.quads == 0) return;
-    packed_.lanes = LaneBits(packed_in_.active);
     Shade(packed_in_, packed_);
     packed_.quads = 0;
   }
@@ -328,8 +354,11 @@ class BatchShader {
   const Functor& functor_;
   const TileShadeJob& job_;
   Fragments packed_in_;
+  VF packed_varyings_[kMaxVaryings];
+  int packed_varying_count_ = 0;
   Pending packed_{.quads = 0};
   FragmentBatch batches_[kGroup];
+  VF group_varyings_[kGroup > 1 ? kGroup : 1][kMaxVaryings];  // of the packed batches in the group
   Pending pending_[kGroup];
   size_t count_ = 0;
 };
@@ -377,9 +406,8 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
     in.active = active;
     in.planes = t.VaryingPlanes();
-    in.front_facing = t.front_facing != 0;
 
-    shader.Submit(in, old_depth, block_offset + batch * n);
+    shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count);
   }
 }
 
@@ -431,7 +459,7 @@ void RasterizeTile(const TileShadeJob& job) {
         }
       }
     }
-    shader.EndTriangle();
+    shader.EndTriangle(t.varying_count);
   }
   shader.Flush();
 }
