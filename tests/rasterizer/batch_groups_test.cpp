@@ -1,14 +1,16 @@
-// Functors that shade several batches at once (tile_raster-inl.h) get the same frame as ones that
-// shade them one at a time: the deferred writes of a group land before the next triangle's early
-// depth test.
+// Deferred shading in the tile raster (tile_raster-inl.h) — quads packed across triangles, and
+// functors that shade several batches at once — draws the frame that triangles drawn one at a time
+// give: pending writes land before the next triangle's early depth test reads a pixel they own.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 #include <hwy/targets.h>
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
+#include "rasterizer/triangle_setup.h"
 #include "tests/rasterizer/raster_test_util.h"
 #include "tests/rasterizer/test_functors.h"
 
@@ -34,32 +36,59 @@ TEST_CASE("a functor shading batches in groups draws the frame one shading them 
   std::uniform_real_distribution<double> coord(-20.0, 220.0), depth(0.05, 0.95), val(-2.0, 2.0);
   // Overlapping triangles at random depths, near and far in random order: a group written after
   // the next triangle's depth test would let far fragments through. Large ones, then small ones
-  // (a few pixels: their quads are packed into batches that join groups) piled on a few blocks.
+  // (a few pixels: their quads are packed into batches that join groups) piled on a few blocks, in
+  // pairs at one place so that a pair's quads meet in one packed batch.
   std::uniform_real_distribution<double> near_centre(40.0, 60.0), corner(-4.0, 4.0);
   std::vector<ClipVertex> vertices;
-  for (int t = 0; t < 260; ++t) {
+  double cx = 0, cy = 0;
+  for (int t = 0; t < 1060; ++t) {
     const float z = static_cast<float>(depth(rng));
     const std::vector<float> varyings = {static_cast<float>(t), static_cast<float>(val(rng)), z, 1.0f};
-    const double cx = near_centre(rng), cy = near_centre(rng);
+    if (t % 2 == 0) cx = near_centre(rng), cy = near_centre(rng);  // pairs: the second overlaps the first
     for (int k = 0; k < 3; ++k) {
       const glm::dvec2 p = t < 60 ? glm::dvec2(coord(rng), coord(rng) * 0.75) : glm::dvec2(cx + corner(rng), cy + corner(rng));
       vertices.push_back(ScreenVertex(p.x, p.y, w, h, z, 1.0f, varyings));
+    }
+  }
+  // The frame drawn one triangle at a time: each triangle's varyings are constant (its three
+  // vertices share them), so a pixel shows the nearest triangle covering it, the first on a tie.
+  std::vector<glm::vec4> expected(static_cast<size_t>(w) * h, glm::vec4(-1.0f));
+  std::vector<float> nearest(static_cast<size_t>(w) * h, 1.0f);
+  for (size_t t = 0; t < vertices.size(); t += 3) {
+    alignas(8) std::byte storage[TriangleSetupBytes(4)];
+    auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
+    if (!SetupTriangle(vertices[t], vertices[t + 1], vertices[t + 2], 4, {w, h}, CullMode::kNone, setup)) continue;
+    const float z = vertices[t].varyings[2];
+    for (int y = setup.min_y; y <= setup.max_y; ++y) {
+      for (int x = setup.min_x; x <= setup.max_x; ++x) {
+        bool inside = true;
+        for (int e = 0; e < 3 && inside; ++e) inside = EvaluateEdge(setup.edges[e], x, y) >= 0;
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (!inside || !(z < nearest[i])) continue;
+        nearest[i] = z;
+        const float* v = vertices[t].varyings.data();
+        expected[i] = glm::vec4(v[0], v[1], v[2], v[3]);
+      }
     }
   }
   for (int64_t target : RunnableTargets()) {
     hwy::SetSupportedTargetsForTest(target);
     const FrameBuffer single = Render(vertices, VaryingsShader(), w, h);
     const FrameBuffer grouped = Render(vertices, GroupedVaryingsShader(), w, h);
-    int differing = 0, covered = 0;
+    int differing = 0, wrong = 0, covered = 0;
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const glm::vec4 a = single.ColorAt(x, y), b = grouped.ColorAt(x, y);
         differing += a != b;
         covered += a.a > 0.0f;
+        const glm::vec4 e = expected[static_cast<size_t>(y) * w + x];
+        if (e.a > 0.0f) wrong += glm::any(glm::greaterThan(glm::abs(a - e), glm::vec4(1e-4f * (1.0f + std::abs(e.x)))));
       }
     }
-    INFO("target " << TargetName(target));
+    INFO("target " << TargetName(target) << ": " << wrong << " pixels unlike the reference, " << differing
+                   << " grouped unlike single");
     CHECK(covered > w * h / 2);
+    CHECK(wrong == 0);
     CHECK(differing == 0);
   }
   hwy::SetSupportedTargetsForTest(0);
