@@ -186,9 +186,11 @@ class BatchShader {
   // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: a
   // collected batch with one of its pixels must be written first.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
-    if (packed_.quads == 0 && count_ == 0) return;
+    // Only a packed batch carried over from an earlier triangle can hold a pixel of this one.
+    const bool carried = packed_.quads != 0 && packed_in_.varyings != nullptr;
+    if (!carried && count_ == 0) return;
     const uint32_t cover_lanes = LaneBits(cover);
-    if (packed_.quads != 0 && SharesPixel(packed_, pixel_offset, cover_lanes)) ShadePacked();
+    if (carried && SharesPixel(packed_, pixel_offset, cover_lanes)) ShadePacked();
     if constexpr (kGroup > 1) {
       for (size_t i = 0; i < count_; ++i) {
         if (SharesPixel(pending_[i], pixel_offset, cover_lanes)) {
@@ -217,10 +219,18 @@ class BatchShader {
     }
   }
 
-  // After each triangle: a part-filled packed batch still reading the triangle's planes takes its
-  // varyings interpolated, to go on with the next triangle's quads.
-  HWY_INLINE void EndTriangle(int varying_count) {
+  // After each triangle: a part-filled packed batch still reading the triangle's planes is shaded,
+  // or, after a triangle of a few pixels, takes its varyings interpolated to go on with the next
+  // triangle's quads. Carrying costs the interpolation of every varying; it pays where triangles
+  // cover about a quad each (diced micro-triangles), not on triangles of tens of pixels (measured:
+  // bench-sphere T, 14 pixels per triangle, 1.15x the time when every triangle carried).
+  HWY_INLINE void EndTriangle(const TriangleSetup& t) {
     if (packed_.quads == 0 || packed_in_.varyings) return;
+    if ((t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) > kCarryBoxPixels) {
+      ShadePacked();
+      return;
+    }
+    const int varying_count = t.varying_count;
     for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
     packed_in_.planes = nullptr, packed_in_.varyings = packed_varyings_;
     packed_varying_count_ = varying_count;  // one draw: every triangle has the same count
@@ -236,6 +246,8 @@ class BatchShader {
   static constexpr size_t kGroup = GroupBatchesOf<Functor>();
   static constexpr size_t kQuads = hn::MaxLanes(DF()) / 4;
   static constexpr uint32_t kAllQuads = (1u << kQuads) - 1;
+  // Triangles whose pixel box is at most this big leave a part-filled packed batch to the next.
+  static constexpr int kCarryBoxPixels = 16;
 
   // Where a shaded batch goes: its own pixels from quad_offset[0] on (quads == 0), or, packed,
   // quad q to quad_offset[q] for q < quads.
@@ -459,7 +471,7 @@ void RasterizeTile(const TileShadeJob& job) {
         }
       }
     }
-    shader.EndTriangle(t.varying_count);
+    shader.EndTriangle(t);
   }
   shader.Flush();
 }

@@ -36,17 +36,20 @@ TEST_CASE("a functor shading batches in groups draws the frame one shading them 
   std::uniform_real_distribution<double> coord(-20.0, 220.0), depth(0.05, 0.95), val(-2.0, 2.0);
   // Overlapping triangles at random depths, near and far in random order: a group written after
   // the next triangle's depth test would let far fragments through. Large ones, then small ones
-  // (a few pixels: their quads are packed into batches that join groups) piled on a few blocks, in
-  // pairs at one place so that a pair's quads meet in one packed batch.
-  std::uniform_real_distribution<double> near_centre(40.0, 60.0), corner(-4.0, 4.0);
+  // (a pixel or two: their quads are packed into batches carried on to the next triangle and into
+  // groups), in pairs of the same corners so that a pair's second meets the first's pending quads.
+  std::uniform_real_distribution<double> small_x(20.0, 180.0), small_y(20.0, 130.0), corner(-1.5, 1.5);
   std::vector<ClipVertex> vertices;
-  double cx = 0, cy = 0;
+  glm::dvec2 corners[3];
   for (int t = 0; t < 1060; ++t) {
     const float z = static_cast<float>(depth(rng));
     const std::vector<float> varyings = {static_cast<float>(t), static_cast<float>(val(rng)), z, 1.0f};
-    if (t % 2 == 0) cx = near_centre(rng), cy = near_centre(rng);  // pairs: the second overlaps the first
+    if (t >= 60 && t % 2 == 0) {
+      const glm::dvec2 centre(small_x(rng), small_y(rng));
+      for (glm::dvec2& c : corners) c = centre + glm::dvec2(corner(rng), corner(rng));
+    }
     for (int k = 0; k < 3; ++k) {
-      const glm::dvec2 p = t < 60 ? glm::dvec2(coord(rng), coord(rng) * 0.75) : glm::dvec2(cx + corner(rng), cy + corner(rng));
+      const glm::dvec2 p = t < 60 ? glm::dvec2(coord(rng), coord(rng) * 0.75) : corners[k];
       vertices.push_back(ScreenVertex(p.x, p.y, w, h, z, 1.0f, varyings));
     }
   }
