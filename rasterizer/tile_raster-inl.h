@@ -222,8 +222,8 @@ class BatchShader {
   // After each triangle: a part-filled packed batch still reading the triangle's planes is shaded,
   // or, after a triangle of a few pixels, takes its varyings interpolated to go on with the next
   // triangle's quads. Carrying costs the interpolation of every varying; it pays where triangles
-  // cover about a quad each (diced micro-triangles), not on triangles of tens of pixels (measured:
-  // bench-sphere T, 14 pixels per triangle, 1.15x the time when every triangle carried).
+  // cover about a quad each (diced micro-triangles), not on triangles of tens of pixels (bench-sphere
+  // T, 14 pixels per triangle, ran slower when every triangle carried: README, tile raster).
   HWY_INLINE void EndTriangle(const TriangleSetup& t) {
     if (packed_.quads == 0 || packed_in_.varyings) return;
     if ((t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) > kCarryBoxPixels) {
