@@ -387,8 +387,7 @@ float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
   const uint32_t key = static_cast<uint32_t>(outer[0]) | static_cast<uint32_t>(outer[1]) << 8 |
                        static_cast<uint32_t>(outer[2]) << 16 | static_cast<uint32_t>(inner) << 24;
   if (const auto found = cache.find(key); found != cache.end()) return found->second;
-  thread_local PatchTessellation pattern;
-  TessellateTriangle(outer, inner, pattern);
+  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
   const glm::vec2 r1(1.0f, 0.0f), r2(0.5f, 0.8660254f);  // reference corner 0 at the origin
   auto at = [&](uint32_t i) { return pattern.points[i].barycentric.y * r1 + pattern.points[i].barycentric.z * r2; };
   float factor = 0.0f;
