@@ -87,7 +87,7 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ExactSearchConfig config;
   config.scale = static_cast<float>(bench_spec::kHeightScale);
   config.start_level = static_cast<int>(state.range(0));
-  config.paired = state.range(1) != 0;
+  config.group = static_cast<int>(state.range(1));
   std::vector<ExactSearchHit> hits;
   for (auto _ : state) {
     hits = knurl::test::RunExactSearch(BenchChain().View(), config, rays);
@@ -97,10 +97,11 @@ void BM_ExactSearchBenchWall(benchmark::State& state) {
   ReportSteps(state, hits);
 }
 // The level the view ray starts at: 0 is relief-exact's (kExactStartLevel); the others show why.
-// paired:1 steps two batches in turn, as the rasterizer runs relief-exact (lane_util% is per batch).
+// group:N steps N batches in turn, as the rasterizer runs relief-exact with N = kExactGroup
+// (lane_util% is per batch).
 BENCHMARK(BM_ExactSearchBenchWall)
-    ->ArgNames({"start", "paired"})
-    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({4, 0})->Args({0, 1})->Args({2, 1})
+    ->ArgNames({"start", "group"})
+    ->Args({0, 1})->Args({1, 1})->Args({2, 1})->Args({3, 1})->Args({4, 1})->Args({0, 2})->Args({0, 3})->Args({0, 4})
     ->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_ExactSearch(benchmark::State& state) {

@@ -5,8 +5,7 @@
 // stepped over whole and the lane climbs a level; a cell it may hit makes it descend; at level 0 the
 // hit is solved in closed form against the cell's bilinear patch (or flat texel) and polished by one
 // Newton step. Lanes traverse independently: each has its own level and position, masks freeze the
-// lanes that are done, and the loop ends when none is left. Highway 1.0 has no masked gather, so a
-// finished lane keeps gathering one fixed (cached) cell; its state no longer changes.
+// lanes that are done (they stop fetching: GatherGoingCells), and the loop ends when none is left.
 //
 // A ray is X(t) = X0 + t D in level-0 cell units with depth z(t) = z0 + t dz, t in [0, t_max]; it
 // hits where z(t) >= d(X(t)). The view ray enters at the polygon (z0 = 0, dz = 1, D = -g, t = depth);
@@ -25,6 +24,8 @@
 #endif
 
 #include <algorithm>
+#include <array>
+#include <utility>
 
 #include <hwy/highway.h>
 
@@ -51,6 +52,10 @@ constexpr float kShadowStartOffset = 1.0e-3f;
 // typical wall hit within a few texels of their start, and a ray that travels further climbs as it
 // leaves parent cells (start levels 0 to 4 measured on bench-wall: README, relief-exact).
 constexpr int kExactStartLevel = 0;
+
+// relief-exact's batches per group (ExactViewHits): traversals stepped in turn to hide each other's
+// fetch latency (README, relief-exact).
+constexpr size_t kExactGroup = 4;
 
 struct TraversalRay {
   VF x0, y0;   // start, level-0 cell units
@@ -102,6 +107,30 @@ HWY_INLINE CellAxis CellAlong(VF x, VF size0, VF inv_size0, VF cell, VF inv_cell
   a.lo = hn::MulAdd(i, cell, tile);
   a.hi = hn::Add(tile, hn::Min(hn::Mul(hn::Add(i, hn::Set(df, 1.0f)), cell), size0));
   return a;
+}
+
+// m.level_offset[level] on every lane: permutes of the 16-entry table held in registers (one on
+// AVX-512) instead of a gather, which costs a load per lane on every traversal step.
+HWY_INLINE VI LevelOffsetOf(const MaxMipView& m, VI level) {
+  const DI di;
+  const size_t lanes = hn::Lanes(di);
+  const auto in_part = hn::IndicesFromVec(di, hn::And(level, hn::Set(di, static_cast<int32_t>(lanes - 1))));
+  VI offset = hn::TableLookupLanes(hn::Load(di, m.level_offset), in_part);
+  for (size_t base = lanes; base < static_cast<size_t>(kMaxMipLevels); base += lanes) {
+    const VI part = hn::TableLookupLanes(hn::Load(di, m.level_offset + base), in_part);
+    offset = hn::IfThenElse(hn::Gt(level, hn::Set(di, static_cast<int32_t>(base) - 1)), part, offset);
+  }
+  return offset;
+}
+
+// The cells of the lanes still searching. AVX-512's masked gather loads nothing for the others;
+// elsewhere (Highway 1.0 has no masked gather) they all load one fixed, cached cell.
+HWY_INLINE VU GatherGoingCells(const uint32_t* cells, VI index, MF going) {
+#if HWY_TARGET <= HWY_AVX3
+  return VU{_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), going.raw, index.raw, cells, 4)};
+#else
+  return hn::GatherIndex(DU(), cells, hn::IfThenElseZero(hn::RebindMask(DI(), going), index));
+#endif
 }
 
 // floor(v) as an integer (|v| < 2^31). AVX-512 converts with round-down in one instruction; elsewhere
@@ -236,7 +265,7 @@ HWY_INLINE int CeilLog2(int n) {
 }
 
 // One batch of rays descending the chain (see the header), one iteration per Step() (or per
-// Fetch() + Advance(), to interleave two traversals: ExactViewHitPair).
+// Fetch() + Advance(), to interleave several traversals: ExactViewHits).
 class MaxMipTraversal {
  public:
   MaxMipTraversal(const MaxMipView& m, const TraversalRay& r, int start_level, MF active)
@@ -269,7 +298,7 @@ class MaxMipTraversal {
   HWY_INLINE bool Going() const { return !hn::AllFalse(DF(), going_); }
 
   // A step in two halves: the fetch of the cell each lane stands in, and the advance that tests it.
-  // Apart, a second traversal's advance can run while this one's fetch is in flight.
+  // Apart, other traversals' advances can run while this one's fetch is in flight.
   struct Cell {
     VU bytes;
     VI index_x, index_y;  // the cell's index inside its tile and level
@@ -303,9 +332,8 @@ class MaxMipTraversal {
       exit_x = ExitAlong(exit_x_, r_.x0, cx.lo, cx.hi), exit_y = ExitAlong(exit_y_, r_.y0, cy.lo, cy.hi);
       row = hn::Mul(cy.index, hn::ConvertTo(di, level_w));
     }
-    VI index = hn::Add(hn::GatherIndex(di, m_.level_offset, level_), hn::Add(row, cx.index));
-    index = hn::IfThenElseZero(hn::RebindMask(di, going_), index);  // done lanes: one cached cell
-    return Cell{hn::GatherIndex(DU(), m_.cells, index), cx.index, cy.index, hn::Sub(x, cx.lo), hn::Sub(y, cy.lo),
+    const VI index = hn::Add(LevelOffsetOf(m_, level_), hn::Add(row, cx.index));
+    return Cell{GatherGoingCells(m_.cells, index, going_), cx.index, cy.index, hn::Sub(x, cx.lo), hn::Sub(y, cy.lo),
                 exit_x, exit_y};
   }
 
@@ -481,49 +509,34 @@ HWY_INLINE ExactHit HitAlong(const ExactViewRay& e, const TraversalHit& t) {
   return hit;
 }
 
-HWY_INLINE ExactHit ExactViewHit(const MaxMipView& m, VF u, VF v, VF vx, VF vy, VF vz,
-                                 const ExactSearchSettings& s, MF active) {
-  const ExactViewRay e = MakeExactViewRay(m, u, v, vx, vy, vz, s);
-  return HitAlong(e, TraverseMaxMip(m, e.ray, s.start_level, s.step_cap, s.fallback_layers, s.refine_steps, active));
-}
-
-// ExactViewHit for two batches at once. A lone traversal is latency-bound: every step waits for the
-// cell fetch the previous step chose. Two are independent chains, and stepping them in turn lets
-// the core compute one while the other's fetch is in flight.
-HWY_INLINE void ExactViewHitPair(const MaxMipView& m, const ExactViewRay (&rays)[2], MF active0, MF active1,
-                                 const ExactSearchSettings& s, ExactHit (&hits)[2]) {
-  MaxMipTraversal a(m, rays[0].ray, s.start_level, active0);
-  MaxMipTraversal b(m, rays[1].ray, s.start_level, active1);
-  int steps_a = 0, steps_b = 0;
-  // While both go, each advance runs while the other traversal's fetch is in flight.
-  if (s.step_cap > 0 && a.Going() && b.Going()) {
-    MaxMipTraversal::Cell cell_a = a.Fetch();
-    for (;;) {
-      const MaxMipTraversal::Cell cell_b = b.Fetch();
-      a.Advance(cell_a), ++steps_a;
-      if (steps_a >= s.step_cap || !a.Going()) {
-        b.Advance(cell_b), ++steps_b;
-        break;
-      }
-      cell_a = a.Fetch();
-      b.Advance(cell_b), ++steps_b;
-      if (steps_b >= s.step_cap || !b.Going()) break;
+// The view-ray hits of N batches at once. A lone traversal is latency-bound: every step waits for
+// the cell fetch the previous step chose. N traversals are independent chains; stepping them in
+// turn lets the core compute the others' advances while one's fetch is in flight. A traversal that
+// ends drops out and the rest go on in turn.
+template <size_t N>
+HWY_INLINE void ExactViewHits(const MaxMipView& m, const ExactViewRay (&rays)[N], const MF (&active)[N],
+                              const ExactSearchSettings& s, ExactHit (&hits)[N]) {
+  auto traversals = [&]<size_t... kI>(std::index_sequence<kI...>) {
+    return std::array<MaxMipTraversal, N>{MaxMipTraversal(m, rays[kI].ray, s.start_level, active[kI])...};
+  }(std::make_index_sequence<N>());
+  MaxMipTraversal::Cell cells[N];
+  int steps[N] = {};
+  bool going[N];
+  bool any = false;
+  for (size_t i = 0; i < N; ++i) {
+    going[i] = s.step_cap > 0 && traversals[i].Going();
+    if (going[i]) cells[i] = traversals[i].Fetch(), any = true;
+  }
+  while (any) {
+    any = false;
+    for (size_t i = 0; i < N; ++i) {
+      if (!going[i]) continue;
+      traversals[i].Advance(cells[i]);
+      going[i] = ++steps[i] < s.step_cap && traversals[i].Going();
+      if (going[i]) cells[i] = traversals[i].Fetch(), any = true;
     }
   }
-  for (;;) {
-    const bool going_a = steps_a < s.step_cap && a.Going(), going_b = steps_b < s.step_cap && b.Going();
-    if (going_a) {
-      a.Step();
-      ++steps_a;
-    } else if (going_b) {
-      b.Step();
-      ++steps_b;
-    } else {
-      break;
-    }
-  }
-  hits[0] = HitAlong(rays[0], a.Finish(s.fallback_layers, s.refine_steps));
-  hits[1] = HitAlong(rays[1], b.Finish(s.fallback_layers, s.refine_steps));
+  for (size_t i = 0; i < N; ++i) hits[i] = HitAlong(rays[i], traversals[i].Finish(s.fallback_layers, s.refine_steps));
 }
 
 // Hard self-shadowing by the same traversal: the ray from the hit towards the tangent-space light

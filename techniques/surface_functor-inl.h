@@ -88,16 +88,19 @@ struct SurfaceFunctor {
       }
       if constexpr (kExact) {
         const ExactSearchSettings exact = ExactSettings();
-        f = FoundExact(in, s, ExactViewHit(p.height_bounds, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, exact,
-                                           in.active));
+        const ExactViewRay rays[1] = {
+            MakeExactViewRay(p.height_bounds, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, exact)};
+        ExactHit hits[1];
+        ExactViewHits(p.height_bounds, rays, {in.active}, exact, hits);
+        f = FoundExact(in, s, hits[0]);
       }
       Shade(in, s, f, out);
     }
   }
 
-  // relief-exact shades its batches in pairs: their two traversals step in turn, so one's cell
-  // fetch is waited for while the other computes (height_field_traversal-inl.h, ExactViewHitPair).
-  static constexpr size_t kGroupBatches = kExact ? 2 : 1;
+  // relief-exact shades its batches in groups: their traversals step in turn, so one's cell fetch
+  // is waited for while the others compute (height_field_traversal-inl.h, ExactViewHits).
+  static constexpr size_t kGroupBatches = kExact ? kExactGroup : 1;
 
   void ShadeGroup(FragmentBatch* batches, size_t count) const {
     if (count == 1) {
@@ -105,15 +108,20 @@ struct SurfaceFunctor {
       return;
     }
     const ExactSearchSettings exact = ExactSettings();
-    Setting settings[2];
-    ExactViewRay rays[2];
-    for (size_t i = 0; i < 2; ++i) {
+    Setting settings[kExactGroup];
+    ExactViewRay rays[kExactGroup];
+    MF active[kExactGroup];
+    for (size_t i = 0; i < count; ++i) {
       const Setting& s = settings[i] = Look(batches[i].in);
       rays[i] = MakeExactViewRay(p.height_bounds, s.uv.u, s.uv.v, s.view_t.x, s.view_t.y, s.view_t.z, exact);
+      active[i] = batches[i].in.active;
     }
-    ExactHit hits[2];
-    ExactViewHitPair(p.height_bounds, rays, batches[0].in.active, batches[1].in.active, exact, hits);
-    for (size_t i = 0; i < 2; ++i) {
+    // A group short of batches fills its last places with idle copies of its first: no lane is
+    // active there, so they never fetch.
+    for (size_t i = count; i < kExactGroup; ++i) rays[i] = rays[0], active[i] = hn::FirstN(DF(), 0);
+    ExactHit hits[kExactGroup];
+    ExactViewHits(p.height_bounds, rays, active, exact, hits);
+    for (size_t i = 0; i < count; ++i) {
       const Fragments& in = batches[i].in;
       Shade(in, settings[i], FoundExact(in, settings[i], hits[i]), batches[i].out);
     }

@@ -37,35 +37,42 @@ void StoreHit(const kn::ExactHit& h, size_t i, std::vector<ExactSearchHit>& hits
              [](ExactSearchHit& o, float x) { o.capped = x > 0.5f; });
 }
 
-std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchConfig& config,
-                                   const std::vector<ViewRay>& rays) {
+// Batches of N rays' batches stepped in turn (ExactViewHits), the last group short of batches
+// padded with idle ones as the rasterizer's functor pads it.
+template <size_t N>
+void SearchGroups(const MaxMipView& chain, const kn::ExactSearchSettings& settings, const std::vector<ViewRay>& rays,
+                  std::vector<ExactSearchHit>& hits) {
   const DF df;
   const size_t n = hn::Lanes(df);
-  const MF all = hn::FirstN(df, n);
-  const kn::ExactSearchSettings settings = Settings(config);
-  std::vector<ExactSearchHit> hits(rays.size());
   const auto view_ray = [&](size_t at) {
     return kn::MakeExactViewRay(
         chain, LoadLanes(rays, at, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, at, [](const ViewRay& r) { return r.v; }),
         LoadLanes(rays, at, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, at, [](const ViewRay& r) { return r.vy; }),
         LoadLanes(rays, at, [](const ViewRay& r) { return r.vz; }), settings);
   };
-  size_t i = 0;
-  if (config.paired) {
-    for (; i + 2 * n <= rays.size(); i += 2 * n) {
-      const kn::ExactViewRay pair[2] = {view_ray(i), view_ray(i + n)};
-      kn::ExactHit found[2];
-      kn::ExactViewHitPair(chain, pair, all, all, settings, found);
-      StoreHit(found[0], i, hits);
-      StoreHit(found[1], i + n, hits);
+  for (size_t i = 0; i < rays.size(); i += N * n) {
+    kn::ExactViewRay group[N];
+    MF active[N];
+    for (size_t k = 0; k < N; ++k) {
+      const bool real = i + k * n < rays.size();
+      group[k] = view_ray(real ? i + k * n : i);
+      active[k] = hn::FirstN(df, real ? n : 0);
     }
+    kn::ExactHit found[N];
+    kn::ExactViewHits(chain, group, active, settings, found);
+    for (size_t k = 0; k < N && i + k * n < rays.size(); ++k) StoreHit(found[k], i + k * n, hits);
   }
-  for (; i < rays.size(); i += n) {
-    const kn::ExactHit h = kn::ExactViewHit(
-        chain, LoadLanes(rays, i, [](const ViewRay& r) { return r.u; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.v; }),
-        LoadLanes(rays, i, [](const ViewRay& r) { return r.vx; }), LoadLanes(rays, i, [](const ViewRay& r) { return r.vy; }),
-        LoadLanes(rays, i, [](const ViewRay& r) { return r.vz; }), settings, all);
-    StoreHit(h, i, hits);
+}
+
+std::vector<ExactSearchHit> Search(const MaxMipView& chain, const ExactSearchConfig& config,
+                                   const std::vector<ViewRay>& rays) {
+  const kn::ExactSearchSettings settings = Settings(config);
+  std::vector<ExactSearchHit> hits(rays.size());
+  switch (config.group) {
+    case 1: SearchGroups<1>(chain, settings, rays, hits); break;
+    case 2: SearchGroups<2>(chain, settings, rays, hits); break;
+    case 3: SearchGroups<3>(chain, settings, rays, hits); break;
+    default: SearchGroups<4>(chain, settings, rays, hits); break;
   }
   return hits;
 }

@@ -20,7 +20,7 @@ struct ExactSearchConfig {
   int fallback_layers = 32;
   int refine_steps = 6;
   int start_level = 0;  // height_field_traversal-inl.h's kExactStartLevel
-  bool paired = false;  // two batches at a time, as the rasterizer shades them (ExactViewHitPair)
+  int group = 1;  // batches stepped in turn (ExactViewHits), 1 to 4; the rasterizer's is kExactGroup
 };
 
 struct ExactSearchHit {

@@ -217,34 +217,37 @@ TEST_CASE("relief-exact's step cap bounds the work on a hostile height map and f
   });
 }
 
-TEST_CASE("relief-exact's paired traversal finds exactly what the single one finds", "[relief-exact][simd]") {
-  // Two batches stepped in turn (as the rasterizer runs them) are independent lanes all the same:
-  // hits, steps and caps are bit-identical, also when the step cap cuts rays short.
+TEST_CASE("relief-exact's grouped traversals find exactly what the single one finds", "[relief-exact][simd]") {
+  // Batches stepped in turn (as the rasterizer runs them) are independent lanes all the same: hits,
+  // steps and caps are bit-identical, also when the step cap cuts rays short.
   const Texture smooth = BumpyTexture(64, 64, 4, 0.1);
   std::mt19937 rng(8);
   TextureLevel level{64, 64, std::vector<uint32_t>(64 * 64)};
   for (uint32_t& t : level.texels) t = PackRgba8(rng() % 2 ? 255u : 0u, 0, 0, 255);
   const Texture hostile = MakeMipmappedTexture(level, 1, ColorSpace::kLinear, WrapMode::kRepeat, "hostile");
-  const std::vector<ViewRay> rays = RandomRays(3001, 12, 0.05f);  // odd: the last batch goes alone
+  const std::vector<ViewRay> rays = RandomRays(3001, 12, 0.05f);  // odd: the last group is short
   for (const Texture* texture : {&smooth, &hostile}) {
     const MaxMipChain chain(*texture, false, ExactSurface::kBilinear);
     ExactSearchConfig single;
     single.scale = 0.2f;
     single.step_cap = 12;
-    ExactSearchConfig paired = single;
-    paired.paired = true;
-    ForEachTarget([&] {
-      const auto a = RunExactSearch(chain.View(), single, rays), b = RunExactSearch(chain.View(), paired, rays);
-      int differing = 0, capped = 0;
-      for (size_t i = 0; i < rays.size(); ++i) {
-        differing += a[i].u != b[i].u || a[i].v != b[i].v || a[i].depth != b[i].depth || a[i].steps != b[i].steps ||
-                     a[i].capped != b[i].capped;
-        capped += a[i].capped;
-      }
-      INFO(texture->name << ": " << differing << " of " << rays.size() << " differ, " << capped << " capped");
-      CHECK(differing == 0);
-      if (texture == &hostile) CHECK(capped > 100);
-    });
+    for (int group = 2; group <= 4; ++group) {
+      ExactSearchConfig grouped = single;
+      grouped.group = group;
+      ForEachTarget([&] {
+        const auto a = RunExactSearch(chain.View(), single, rays), b = RunExactSearch(chain.View(), grouped, rays);
+        int differing = 0, capped = 0;
+        for (size_t i = 0; i < rays.size(); ++i) {
+          differing += a[i].u != b[i].u || a[i].v != b[i].v || a[i].depth != b[i].depth ||
+                       a[i].steps != b[i].steps || a[i].capped != b[i].capped;
+          capped += a[i].capped;
+        }
+        INFO(texture->name << ", groups of " << group << ": " << differing << " of " << rays.size() << " differ, "
+                           << capped << " capped");
+        CHECK(differing == 0);
+        if (texture == &hostile) CHECK(capped > 100);
+      });
+    }
   }
 }
 
