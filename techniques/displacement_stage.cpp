@@ -6,6 +6,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "techniques/height_points.h"
 #include "techniques/patch_tessellation.h"
 
 namespace knurl {
@@ -15,46 +16,8 @@ namespace {
 // binned triangles while giving each thread many chunks to balance.
 constexpr size_t kMicroTrianglesPerChunk = 16384;
 
-float TexelHeight(const TextureLevel& level, WrapMode wrap, int x, int y) {
-  auto wrap_index = [wrap](int i, int n) {
-    switch (wrap) {
-      case WrapMode::kRepeat: return ((i % n) + n) % n;
-      case WrapMode::kMirror: {
-        const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
-        return m < n ? m : 2 * n - 1 - m;
-      }
-      case WrapMode::kClamp: break;
-    }
-    return std::clamp(i, 0, n - 1);
-  };
-  const uint32_t texel = level.texels[static_cast<size_t>(wrap_index(y, level.height)) * level.width +
-                                      wrap_index(x, level.width)];
-  return static_cast<float>(texel & 0xFFu) * (1.0f / 255.0f);
-}
-
-float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
-  if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return 0.0f;
-  const float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const float fx = x - fx0, fy = y - fy0;
-  const auto blend = [&](float h00, float h10, float h01, float h11) {
-    return (h00 * (1 - fx) + h10 * fx) * (1 - fy) + (h01 * (1 - fx) + h11 * fx) * fy;
-  };
-  // Wrapped coordinates can be far outside the texture (|uv| up to 2^24 is still exact here).
-  const int64_t x0 = static_cast<int64_t>(fx0), y0 = static_cast<int64_t>(fy0);
-  const bool power_of_two = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
-  if (wrap == WrapMode::kRepeat && power_of_two) {  // every bench texture: masks, no division
-    const int64_t mask_x = level.width - 1, mask_y = level.height - 1;
-    const auto at = [&](int64_t tx, int64_t ty) {
-      const uint32_t texel = level.texels[static_cast<size_t>(ty & mask_y) * level.width + static_cast<size_t>(tx & mask_x)];
-      return static_cast<float>(texel & 0xFFu) * (1.0f / 255.0f);
-    };
-    return blend(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1));
-  }
-  const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
-  return blend(TexelHeight(level, wrap, ix, iy), TexelHeight(level, wrap, ix + 1, iy), TexelHeight(level, wrap, ix, iy + 1),
-               TexelHeight(level, wrap, ix + 1, iy + 1));
-}
+// HeightsAt's second mip, per thread.
+thread_local std::vector<float> tls_next_level;
 
 // Lexicographic order of positions: both triangles sharing an edge (even across a UV seam, where
 // the vertices are duplicated) walk it from the same end, so its points are computed identically.
@@ -249,14 +212,31 @@ size_t DisplacedSurfaceSource::ChunkCount() const {
   return (PatchCount() + patches_per_chunk_ - 1) / patches_per_chunk_;
 }
 
-float DisplacedSurfaceSource::HeightAt(glm::vec2 uv, float lod) const {
+DisplacedSurfaceSource::MipBlend DisplacedSurfaceSource::MipBlendOf(float lod) const {
   const int last = static_cast<int>(height_.levels.size()) - 1;
   const float l = std::clamp(std::isfinite(lod) ? lod : 0.0f, 0.0f, static_cast<float>(last));
-  const int l0 = static_cast<int>(l), l1 = std::min(l0 + 1, last);
-  const float t = l - l0;
-  float h = BilinearHeight(height_.levels[l0], height_.wrap, uv);
-  if (t > 0.0f) h += (BilinearHeight(height_.levels[l1], height_.wrap, uv) - h) * t;
+  const int l0 = static_cast<int>(l);
+  return {l0, std::min(l0 + 1, last), l - l0};
+}
+
+float DisplacedSurfaceSource::HeightAt(glm::vec2 uv, float lod) const {
+  const MipBlend mip = MipBlendOf(lod);
+  float h = BilinearHeight(height_.levels[mip.l0], height_.wrap, uv);
+  if (mip.t > 0.0f) h += (BilinearHeight(height_.levels[mip.l1], height_.wrap, uv) - h) * mip.t;
   return settings_.convention == HeightConvention::kDepth ? 1.0f - h : h;
+}
+
+void DisplacedSurfaceSource::HeightsAt(const float* u, const float* v, size_t count, float lod, float* out) const {
+  const MipBlend mip = MipBlendOf(lod);
+  BilinearHeights(height_.levels[mip.l0], height_.wrap, u, v, count, out);
+  if (mip.t > 0.0f) {
+    tls_next_level.resize(count);
+    BilinearHeights(height_.levels[mip.l1], height_.wrap, u, v, count, tls_next_level.data());
+    for (size_t i = 0; i < count; ++i) out[i] += (tls_next_level[i] - out[i]) * mip.t;
+  }
+  if (settings_.convention == HeightConvention::kDepth) {
+    for (size_t i = 0; i < count; ++i) out[i] = 1.0f - out[i];
+  }
 }
 
 int DisplacedSurfaceSource::EdgeLevel(uint32_t a, uint32_t b) const {
@@ -589,11 +569,15 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   } else {
     edge_lod[0] = edge_lod[1] = edge_lod[2] = settings_.height_lod;
   }
-  vertices.resize(pattern.points.size());
-  for (size_t i = 0; i < pattern.points.size(); ++i) {
+  const size_t count = pattern.points.size();
+  vertices.resize(count);
+  MicroVertexHeights& heights = ThreadHeights();
+  heights.Resize(count);
+  for (size_t i = 0; i < count; ++i) {
     const PatchPoint& p = pattern.points[i];
     ClipVertex& v = vertices[i];
-    glm::vec3 grad_u(0.0f), grad_v(0.0f);
+    glm::vec3& grad_u = heights.grad_u[i];
+    glm::vec3& grad_v = heights.grad_v[i];
     if (p.corner >= 0) {
       const float* src = builder.Varyings(c[p.corner]);
       for (int k = 0; k < kSurfaceVaryingCount; ++k) v.varyings[k] = src[k];
@@ -615,16 +599,44 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
       const float weights[3] = {p.barycentric.x, p.barycentric.y, p.barycentric.z};
       builder.Blend(c, weights, v, grad_u, grad_v);
     }
-    const float lod = p.corner >= 0 ? (fixed_lod ? settings_.height_lod : 0.0f)
-                      : p.edge >= 0  ? edge_lod[p.edge]
-                                     : interior_lod;
-    const glm::vec2 uv(v.varyings[kVaryingUv], v.varyings[kVaryingUv + 1]);
-    builder.Displace(HeightAt(uv, lod) * settings_.scale + settings_.bias, v);
+    heights.lod[i] = p.corner >= 0 ? (fixed_lod ? settings_.height_lod : 0.0f)
+                     : p.edge >= 0  ? edge_lod[p.edge]
+                                    : interior_lod;
+    heights.u[i] = v.varyings[kVaryingUv], heights.v[i] = v.varyings[kVaryingUv + 1];
+  }
+  DisplaceMicroVertices(fixed_lod, surface_normals, heights, vertices);
+  triangles = pattern.triangles;
+}
+
+DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeights() {
+  thread_local MicroVertexHeights heights;
+  return heights;
+}
+
+void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
+  // Gradients are written for every point when surface normals are on, and never read otherwise.
+  u.resize(count), v.resize(count), lod.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
+}
+
+void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
+                                                   std::vector<ClipVertex>& vertices) const {
+  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
+  const size_t count = vertices.size();
+  // One mip for all (uniform dicing, the bench): every height in SIMD batches.
+  if (one_lod) {
+    HeightsAt(heights.u.data(), heights.v.data(), count, heights.lod[0], heights.height.data());
+  } else {
+    for (size_t i = 0; i < count; ++i) heights.height[i] = HeightAt(glm::vec2(heights.u[i], heights.v[i]), heights.lod[i]);
+  }
+  for (size_t i = 0; i < count; ++i) {
+    ClipVertex& v = vertices[i];
+    builder.Displace(heights.height[i] * settings_.scale + settings_.bias, v);
     if (surface_normals) {
-      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), grad_u, grad_v, uv, lod), v);
+      const glm::vec2 uv(heights.u[i], heights.v[i]);
+      builder.SetNormal(
+          SurfaceNormal(MicroVertexBuilder::UnitNormal(v), heights.grad_u[i], heights.grad_v[i], uv, heights.lod[i]), v);
     }
   }
-  triangles = pattern.triangles;
 }
 
 glm::vec2 DisplacedSurfaceSource::UvOf(uint32_t index) const {
@@ -644,20 +656,20 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   const float lod = settings_.height_lod >= 0.0f ? settings_.height_lod : 0.0f;
-  vertices.resize(pattern.points.size());
-  for (size_t i = 0; i < pattern.points.size(); ++i) {
+  const size_t count = pattern.points.size();
+  vertices.resize(count);
+  MicroVertexHeights& heights = ThreadHeights();
+  heights.Resize(count);
+  for (size_t i = 0; i < count; ++i) {
     const float u = pattern.points[i].barycentric.x, v = pattern.points[i].barycentric.y;
     // bench-spec TES: mix(mix(a0, a1, u), mix(a3, a2, u), v).
     const float weights[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
     ClipVertex& vertex = vertices[i];
-    glm::vec3 grad_u(0.0f), grad_v(0.0f);
-    builder.Blend(c, weights, vertex, grad_u, grad_v);
-    const glm::vec2 uv(vertex.varyings[kVaryingUv], vertex.varyings[kVaryingUv + 1]);
-    builder.Displace(HeightAt(uv, lod) * settings_.scale + settings_.bias, vertex);
-    if (surface_normals) {
-      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(vertex), grad_u, grad_v, uv, lod), vertex);
-    }
+    builder.Blend(c, weights, vertex, heights.grad_u[i], heights.grad_v[i]);
+    heights.lod[i] = lod;
+    heights.u[i] = vertex.varyings[kVaryingUv], heights.v[i] = vertex.varyings[kVaryingUv + 1];
   }
+  DisplaceMicroVertices(true, surface_normals, heights, vertices);
   triangles = pattern.triangles;
 }
 

@@ -100,7 +100,27 @@ class DisplacedSurfaceSource final : public GeometrySource {
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner);
   int EdgeLevel(uint32_t a, uint32_t b) const;
+  // The two mips a height LOD blends and the weight of the second.
+  struct MipBlend {
+    int l0, l1;
+    float t;
+  };
+  MipBlend MipBlendOf(float lod) const;
   float HeightAt(glm::vec2 uv, float lod) const;
+  // HeightAt(u[i], v[i], lod) for i < count, in SIMD batches.
+  void HeightsAt(const float* u, const float* v, size_t count, float lod, float* out) const;
+  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD and,
+  // for surface normals, its uv gradients (per thread, reused from patch to patch).
+  struct MicroVertexHeights {
+    std::vector<float> u, v, lod, height;
+    std::vector<glm::vec3> grad_u, grad_v;
+    void Resize(size_t count);
+  };
+  static MicroVertexHeights& ThreadHeights();
+  // Heights for every micro-vertex (SIMD when they share one LOD), then displacement along the
+  // interpolated normal and, for surface normals, the displaced surface's normal.
+  void DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
+                             std::vector<ClipVertex>& vertices) const;
   // Unit normal of the displaced surface at a micro-vertex (DisplacementNormals::kSurface).
   glm::vec3 SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u, const glm::vec3& grad_v, glm::vec2 uv,
                           float lod) const;

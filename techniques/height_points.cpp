@@ -1,0 +1,146 @@
+// Bilinear heights at micro-vertex points (height_points.h). Compiled with -ffp-contract=off
+// (techniques/CMakeLists.txt): a fused multiply-add would round differently from the separate
+// multiply and add of the scalar reference, and the SIMD path must give its exact values.
+#include "techniques/height_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "techniques/height_points.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#if HWY_ONCE
+namespace knurl {
+namespace {
+
+float TexelHeight(const TextureLevel& level, WrapMode wrap, int x, int y) {
+  auto wrap_index = [wrap](int i, int n) {
+    switch (wrap) {
+      case WrapMode::kRepeat: return ((i % n) + n) % n;
+      case WrapMode::kMirror: {
+        const int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+        return m < n ? m : 2 * n - 1 - m;
+      }
+      case WrapMode::kClamp: break;
+    }
+    return std::clamp(i, 0, n - 1);
+  };
+  const uint32_t texel = level.texels[static_cast<size_t>(wrap_index(y, level.height)) * level.width +
+                                      wrap_index(x, level.width)];
+  return static_cast<float>(texel & 0xFFu) * (1.0f / 255.0f);
+}
+
+}  // namespace
+
+float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
+  if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return 0.0f;
+  const float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx = x - fx0, fy = y - fy0;
+  const auto blend = [&](float h00, float h10, float h01, float h11) {
+    return (h00 * (1 - fx) + h10 * fx) * (1 - fy) + (h01 * (1 - fx) + h11 * fx) * fy;
+  };
+  // Wrapped coordinates can be far outside the texture (|uv| up to 2^24 is still exact here).
+  const int64_t x0 = static_cast<int64_t>(fx0), y0 = static_cast<int64_t>(fy0);
+  if (RepeatsPowerOfTwo(level, wrap)) {  // every bench texture: masks, no division
+    const int64_t mask_x = level.width - 1, mask_y = level.height - 1;
+    const auto at = [&](int64_t tx, int64_t ty) {
+      const uint32_t texel = level.texels[static_cast<size_t>(ty & mask_y) * level.width + static_cast<size_t>(tx & mask_x)];
+      return static_cast<float>(texel & 0xFFu) * (1.0f / 255.0f);
+    };
+    return blend(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1));
+  }
+  const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
+  return blend(TexelHeight(level, wrap, ix, iy), TexelHeight(level, wrap, ix + 1, iy), TexelHeight(level, wrap, ix, iy + 1),
+               TexelHeight(level, wrap, ix + 1, iy + 1));
+}
+
+}  // namespace knurl
+#endif  // HWY_ONCE
+
+HWY_BEFORE_NAMESPACE();
+namespace knurl {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_TARGET != HWY_SCALAR
+// One texel index along an axis, wrapped into [0, size) as the scalar path's int64 & (size - 1):
+// floor, then the floor's remainder by the power-of-two size, exact in float for every finite
+// value (a float past 2^24 size is a multiple of size and wraps to 0, as its integer does).
+template <class DF>
+hn::Vec<DF> WrappedFloor(DF df, hn::Vec<DF> floor, hn::Vec<DF> size, hn::Vec<DF> inv_size) {
+  return hn::Sub(floor, hn::Mul(hn::Floor(hn::Mul(floor, inv_size)), size));
+}
+
+void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const float* v, size_t count, float* out) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  using VF = hn::Vec<decltype(df)>;
+  using VI = hn::Vec<decltype(di)>;
+  const size_t lanes = hn::Lanes(df);
+  const VF w = hn::Set(df, static_cast<float>(level.width)), h = hn::Set(df, static_cast<float>(level.height));
+  const VF inv_w = hn::Set(df, 1.0f / level.width), inv_h = hn::Set(df, 1.0f / level.height);
+  const VI mask_x = hn::Set(di, level.width - 1), mask_y = hn::Set(di, level.height - 1);
+  const VI row = hn::Set(di, level.width), one_i = hn::Set(di, 1), byte = hn::Set(di, 0xFF);
+  const VF one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), to_unit = hn::Set(df, 1.0f / 255.0f);
+  const VF infinity = hn::Set(df, INFINITY);
+  const int32_t* texels = reinterpret_cast<const int32_t*>(level.texels.data());
+  const auto batch = [&](VF pu, VF pv) {
+    const auto finite = hn::And(hn::Lt(hn::Abs(pu), infinity), hn::Lt(hn::Abs(pv), infinity));
+    pu = hn::IfThenElseZero(finite, pu), pv = hn::IfThenElseZero(finite, pv);  // safe indices
+    const VF x = hn::Sub(hn::Mul(pu, w), half), y = hn::Sub(hn::Mul(pv, h), half);
+    const VF fx0 = hn::Floor(x), fy0 = hn::Floor(y);
+    const VF fx = hn::Sub(x, fx0), fy = hn::Sub(y, fy0);
+    // The masks only matter where u W overflowed to infinity (the result is NaN then, as the
+    // reference's): they keep the gathers inside the level.
+    const VI x0 = hn::And(hn::ConvertTo(di, WrappedFloor(df, fx0, w, inv_w)), mask_x);
+    const VI y0 = hn::And(hn::ConvertTo(di, WrappedFloor(df, fy0, h, inv_h)), mask_y);
+    const VI x1 = hn::And(hn::Add(x0, one_i), mask_x);
+    const VI r0 = hn::Mul(y0, row), r1 = hn::Mul(hn::And(hn::Add(y0, one_i), mask_y), row);
+    const auto at = [&](VI index) {
+      return hn::Mul(hn::ConvertTo(df, hn::And(hn::GatherIndex(di, texels, index), byte)), to_unit);
+    };
+    const VF h00 = at(hn::Add(r0, x0)), h10 = at(hn::Add(r0, x1)), h01 = at(hn::Add(r1, x0)), h11 = at(hn::Add(r1, x1));
+    const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
+    const VF top = hn::Add(hn::Mul(h00, gx), hn::Mul(h10, fx)), bottom = hn::Add(hn::Mul(h01, gx), hn::Mul(h11, fx));
+    return hn::IfThenElseZero(finite, hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy)));
+  };
+  size_t i = 0;
+  for (; i + lanes <= count; i += lanes) hn::StoreU(batch(hn::LoadU(df, u + i), hn::LoadU(df, v + i)), df, out + i);
+  if (i == count) return;
+  // The tail through the same lanes: a padded copy (extra lanes read texel (0, 0) and are dropped).
+  HWY_ALIGN float tail_u[hn::MaxLanes(df)] = {}, tail_v[hn::MaxLanes(df)] = {}, tail_out[hn::MaxLanes(df)];
+  std::copy(u + i, u + count, tail_u);
+  std::copy(v + i, v + count, tail_v);
+  hn::Store(batch(hn::Load(df, tail_u), hn::Load(df, tail_v)), df, tail_out);
+  std::copy(tail_out, tail_out + (count - i), out + i);
+}
+#endif
+
+void BilinearHeightsImpl(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
+                         float* out) {
+#if HWY_TARGET != HWY_SCALAR
+  if (RepeatsPowerOfTwo(level, wrap)) {
+    BilinearHeightsRepeat(level, u, v, count, out);
+    return;
+  }
+#endif
+  for (size_t i = 0; i < count; ++i) out[i] = BilinearHeight(level, wrap, glm::vec2(u[i], v[i]));
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace knurl
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace knurl {
+HWY_EXPORT(BilinearHeightsImpl);
+void BilinearHeights(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
+                     float* out) {
+  HWY_DYNAMIC_DISPATCH(BilinearHeightsImpl)(level, wrap, u, v, count, out);
+}
+}  // namespace knurl
+#endif
