@@ -5,6 +5,7 @@
 
 #include "rasterizer/clipper.h"
 #include "rasterizer/triangle_filter.h"
+#include "rasterizer/vertex_projection.h"
 
 namespace knurl {
 
@@ -81,14 +82,8 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
   projected_.resize(vertices.size());
   fixed_x_.resize(vertices.size());
   fixed_y_.resize(vertices.size());
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    uint32_t code = ClipOutcode(vertices[i], config_.guard_band);
-    if (code == 0 && !ProjectVertex(vertices[i], config_.viewport, projected_[i])) code = kNotProjectable;
-    outcodes_[i] = code;
-    // Projected positions are inside the guard band (|x| < 2^23), so they fit int32.
-    fixed_x_[i] = code == 0 ? static_cast<int32_t>(projected_[i].x) : 0;
-    fixed_y_[i] = code == 0 ? static_cast<int32_t>(projected_[i].y) : 0;
-  }
+  ProjectVertices(vertices, config_.viewport, config_.guard_band, kNotProjectable,
+                  {outcodes_.data(), projected_.data(), fixed_x_.data(), fixed_y_.data()});
   const size_t triangle_count = triangles.size() / 3;
   submitted_ += triangle_count;
   kept_.resize(triangle_count);
