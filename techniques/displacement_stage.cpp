@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "techniques/height_points.h"
+#include "techniques/patch_interpolation.h"
 #include "techniques/patch_tessellation.h"
 
 namespace knurl {
@@ -595,14 +596,21 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
       const uint32_t ends[2] = {e0, e1};
       const float weights[2] = {1.0f - t, t};
       builder.Blend(ends, weights, v, grad_u, grad_v);
-    } else {
+    } else if (surface_normals) {
       const float weights[3] = {p.barycentric.x, p.barycentric.y, p.barycentric.z};
       builder.Blend(c, weights, v, grad_u, grad_v);
+    } else {
+      heights.interior.push_back(static_cast<uint32_t>(i));  // in SIMD below
     }
     heights.lod[i] = p.corner >= 0 ? (fixed_lod ? settings_.height_lod : 0.0f)
                      : p.edge >= 0  ? edge_lod[p.edge]
                                     : interior_lod;
-    heights.u[i] = v.varyings[kVaryingUv], heights.v[i] = v.varyings[kVaryingUv + 1];
+  }
+  const float* const corners[3] = {builder.Varyings(c[0]), builder.Varyings(c[1]), builder.Varyings(c[2])};
+  InterpolateCorners(corners, kSurfaceVaryingCount, pattern.points.data(), heights.interior.data(),
+                     heights.interior.size(), vertices.data());
+  for (size_t i = 0; i < count; ++i) {
+    heights.u[i] = vertices[i].varyings[kVaryingUv], heights.v[i] = vertices[i].varyings[kVaryingUv + 1];
   }
   DisplaceMicroVertices(fixed_lod, surface_normals, heights, vertices);
   triangles = pattern.triangles;
@@ -616,6 +624,7 @@ DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeight
 void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   // Gradients are written for every point when surface normals are on, and never read otherwise.
   u.resize(count), v.resize(count), lod.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
+  interior.clear();
 }
 
 void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,

@@ -109,11 +109,13 @@ class DisplacedSurfaceSource final : public GeometrySource {
   float HeightAt(glm::vec2 uv, float lod) const;
   // HeightAt(u[i], v[i], lod) for i < count, in SIMD batches.
   void HeightsAt(const float* u, const float* v, size_t count, float lod, float* out) const;
-  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD and,
-  // for surface normals, its uv gradients (per thread, reused from patch to patch).
+  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD, for
+  // surface normals its uv gradients, and which points are interpolated in SIMD (per thread,
+  // reused from patch to patch).
   struct MicroVertexHeights {
     std::vector<float> u, v, lod, height;
     std::vector<glm::vec3> grad_u, grad_v;
+    std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
     void Resize(size_t count);
   };
   static MicroVertexHeights& ThreadHeights();
