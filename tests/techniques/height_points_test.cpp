@@ -7,7 +7,6 @@
 #include <cstring>
 #include <limits>
 #include <random>
-#include <tuple>
 #include <vector>
 
 #include "techniques/height_points.h"
@@ -45,9 +44,14 @@ Points TestPoints(int width, int height) {
 }
 
 TEST_CASE("batched micro-vertex heights equal the one-point reference on every target", "[displacement][simd]") {
-  for (const auto& [width, height, wrap] : {std::tuple{64, 32, WrapMode::kRepeat}, std::tuple{1, 1, WrapMode::kRepeat},
-                                            std::tuple{48, 40, WrapMode::kRepeat}, std::tuple{64, 64, WrapMode::kMirror},
-                                            std::tuple{32, 64, WrapMode::kClamp}}) {
+  struct Case {
+    int width, height;
+    WrapMode wrap;
+  };
+  for (const Case& c : {Case{64, 32, WrapMode::kRepeat}, Case{1, 1, WrapMode::kRepeat}, Case{48, 40, WrapMode::kRepeat},
+                        Case{64, 64, WrapMode::kMirror}, Case{32, 64, WrapMode::kClamp}}) {
+    const int width = c.width, height = c.height;
+    const WrapMode wrap = c.wrap;
     const TextureLevel level = RandomLevel(width, height, static_cast<uint32_t>(width * 131 + height));
     const Points p = TestPoints(width, height);
     std::vector<float> expected(p.u.size());
