@@ -43,9 +43,15 @@ float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
   const auto blend = [&](float h00, float h10, float h01, float h11) {
     return (h00 * (1 - fx) + h10 * fx) * (1 - fy) + (h01 * (1 - fx) + h11 * fx) * fy;
   };
-  // Wrapped coordinates can be far outside the texture (|uv| up to 2^24 is still exact here).
-  const int64_t x0 = static_cast<int64_t>(fx0), y0 = static_cast<int64_t>(fy0);
+  // Coordinates can lie far outside the texture, even beyond what converts to an integer (u W
+  // may overflow to infinity): the texel index is wrapped, or clamped, in float first. Past 2^24
+  // texels a float has no fraction left, so the wrap is exact and the blend then reads one texel.
   if (RepeatsPowerOfTwo(level, wrap)) {  // every bench texture: masks, no division
+    const auto wrapped = [](float f, int size) {
+      const float w = f - std::floor(f / size) * size;  // exact for a power-of-two size
+      return std::isfinite(w) ? static_cast<int64_t>(w) : int64_t{0};
+    };
+    const int64_t x0 = wrapped(fx0, level.width), y0 = wrapped(fy0, level.height);
     const int64_t mask_x = level.width - 1, mask_y = level.height - 1;
     const auto at = [&](int64_t tx, int64_t ty) {
       const uint32_t texel = level.texels[static_cast<size_t>(ty & mask_y) * level.width + static_cast<size_t>(tx & mask_x)];
@@ -53,7 +59,8 @@ float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
     };
     return blend(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1));
   }
-  const int ix = static_cast<int>(x0), iy = static_cast<int>(y0);
+  const auto clamped = [](float f) { return std::isfinite(f) ? static_cast<int>(std::clamp(f, -0x1p30f, 0x1p30f)) : 0; };
+  const int ix = clamped(fx0), iy = clamped(fy0);
   return blend(TexelHeight(level, wrap, ix, iy), TexelHeight(level, wrap, ix + 1, iy), TexelHeight(level, wrap, ix, iy + 1),
                TexelHeight(level, wrap, ix + 1, iy + 1));
 }

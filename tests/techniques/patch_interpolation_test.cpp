@@ -41,10 +41,14 @@ TEST_CASE("SIMD interpolation of patch points equals the scalar blend on every t
         const bool asked = i % 2 == 0;
         const glm::vec3& w = points[i].barycentric;
         for (int k = 0; k < count; ++k) {
+          // Products in their own statements: a build that contracts multiply-adds (clang with
+          // -march, the sanitizer build) would fuse `sum += a * w`.
+          const float p0 = corner_values[0][k] * w.x, p1 = corner_values[1][k] * w.y;
+          const float p2 = corner_values[2][k] * w.z;
           float sum = 0.0f;
-          sum += corner_values[0][k] * w.x;
-          sum += corner_values[1][k] * w.y;
-          sum += corner_values[2][k] * w.z;
+          sum = sum + p0;
+          sum = sum + p1;
+          sum = sum + p2;
           if (asked) differing += std::memcmp(&out[i].varyings[k], &sum, sizeof(float)) != 0;
         }
         for (int k = 0; k < kMaxVaryings; ++k) untouched += !asked && out[i].varyings[k] != -99.0f;
