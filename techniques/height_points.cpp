@@ -77,8 +77,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // One texel index along an axis, wrapped into [0, size) as the scalar path's int64 & (size - 1):
 // floor, then the floor's remainder by the power-of-two size, exact in float for every finite
 // value (a float past 2^24 size is a multiple of size and wraps to 0, as its integer does).
-template <class DF>
-hn::Vec<DF> WrappedFloor(DF df, hn::Vec<DF> floor, hn::Vec<DF> size, hn::Vec<DF> inv_size) {
+template <class V>
+V WrappedFloor(V floor, V size, V inv_size) {
   return hn::Sub(floor, hn::Mul(hn::Floor(hn::Mul(floor, inv_size)), size));
 }
 
@@ -103,8 +103,8 @@ void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const floa
     const VF fx = hn::Sub(x, fx0), fy = hn::Sub(y, fy0);
     // The masks only matter where u W overflowed to infinity (the result is NaN then, as the
     // reference's): they keep the gathers inside the level.
-    const VI x0 = hn::And(hn::ConvertTo(di, WrappedFloor(df, fx0, w, inv_w)), mask_x);
-    const VI y0 = hn::And(hn::ConvertTo(di, WrappedFloor(df, fy0, h, inv_h)), mask_y);
+    const VI x0 = hn::And(hn::ConvertTo(di, WrappedFloor(fx0, w, inv_w)), mask_x);
+    const VI y0 = hn::And(hn::ConvertTo(di, WrappedFloor(fy0, h, inv_h)), mask_y);
     const VI x1 = hn::And(hn::Add(x0, one_i), mask_x);
     const VI r0 = hn::Mul(y0, row), r1 = hn::Mul(hn::And(hn::Add(y0, one_i), mask_y), row);
     const auto at = [&](VI index) {
