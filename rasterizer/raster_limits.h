@@ -35,6 +35,12 @@ constexpr int kQuadBlocksPerTileSide = kTileSize / kQuadBlockSize;  // 16
 // 4096 pixels on a side); larger triangles take the int64 scalar path for those blocks.
 constexpr int64_t kInt32EdgeStepLimit = int64_t{1} << 20;
 
+// Largest 1/w accepted (w >= 2^-64). Plane coefficients of 1/w and varying/w (varyings up to the
+// loaders' 1e7 ~ 2^24) are differences over edges >= 1/256 pixel divided by areas >= 2^-16
+// pixel^2, so they stay below about 2^64 * 2^24 * 2^16 * 2^16 = 2^120, inside float's 2^128; a
+// denormal w would make 1/w itself overflow float. Real projections keep w >= the near distance.
+constexpr double kMaxInverseW = 0x1p64;  // ProjectVertex and its SIMD twin (vertex_projection.cpp)
+
 // Varyings per vertex (floats). Techniques use up to 16: position, normal, tangent, uv, light.
 constexpr int kMaxVaryings = 20;
 

@@ -18,12 +18,6 @@ struct PlaneBuilder {
   }
 };
 
-// Largest 1/w accepted (w >= 2^-64). Plane coefficients of 1/w and varying/w (varyings up to the
-// loaders' 1e7 ~ 2^24) are differences over edges >= 1/256 pixel divided by areas >= 2^-16
-// pixel^2, so they stay below about 2^64 * 2^24 * 2^16 * 2^16 = 2^120, inside float's 2^128; a
-// denormal w would make 1/w itself overflow float. Real projections keep w >= the near distance.
-constexpr double kMaxInverseW = 0x1p64;
-
 // Boxes of up to this many pixels are tested pixel by pixel in setup.
 constexpr int64_t kCentreTestPixels = 4;
 

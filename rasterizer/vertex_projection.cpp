@@ -56,7 +56,7 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
   const VD width = hn::Set(dd, static_cast<double>(viewport.width)), height = hn::Set(dd, static_cast<double>(viewport.height));
   const VD subpixel = hn::Set(dd, static_cast<double>(kSubpixelOne));
   const VD limit = hn::Set(dd, static_cast<double>(kMaxFixedCoordinate));
-  const VD max_inverse_w = hn::Set(dd, 0x1p64);  // triangle_setup.cpp's kMaxInverseW
+  const VD max_inverse_w = hn::Set(dd, kMaxInverseW);
   const VD finite_d = hn::Set(dd, std::numeric_limits<double>::max());
   // A double condition as a float mask of the same lanes (masks of different lane sizes do not
   // convert directly in this Highway).
