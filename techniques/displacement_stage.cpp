@@ -17,9 +17,6 @@ namespace {
 // binned triangles while giving each thread many chunks to balance.
 constexpr size_t kMicroTrianglesPerChunk = 16384;
 
-// HeightsAt's second mip, per thread.
-thread_local std::vector<float> tls_next_level;
-
 // Lexicographic order of positions: both triangles sharing an edge (even across a UV seam, where
 // the vertices are duplicated) walk it from the same end, so its points are computed identically.
 bool PositionLess(const glm::vec3& a, const glm::vec3& b) {
@@ -211,33 +208,6 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch)
 
 size_t DisplacedSurfaceSource::ChunkCount() const {
   return (PatchCount() + patches_per_chunk_ - 1) / patches_per_chunk_;
-}
-
-DisplacedSurfaceSource::MipBlend DisplacedSurfaceSource::MipBlendOf(float lod) const {
-  const int last = static_cast<int>(height_.levels.size()) - 1;
-  const float l = std::clamp(std::isfinite(lod) ? lod : 0.0f, 0.0f, static_cast<float>(last));
-  const int l0 = static_cast<int>(l);
-  return {l0, std::min(l0 + 1, last), l - l0};
-}
-
-float DisplacedSurfaceSource::HeightAt(glm::vec2 uv, float lod) const {
-  const MipBlend mip = MipBlendOf(lod);
-  float h = BilinearHeight(height_.levels[mip.l0], height_.wrap, uv);
-  if (mip.t > 0.0f) h += (BilinearHeight(height_.levels[mip.l1], height_.wrap, uv) - h) * mip.t;
-  return settings_.convention == HeightConvention::kDepth ? 1.0f - h : h;
-}
-
-void DisplacedSurfaceSource::HeightsAt(const float* u, const float* v, size_t count, float lod, float* out) const {
-  const MipBlend mip = MipBlendOf(lod);
-  BilinearHeights(height_.levels[mip.l0], height_.wrap, u, v, count, out);
-  if (mip.t > 0.0f) {
-    tls_next_level.resize(count);
-    BilinearHeights(height_.levels[mip.l1], height_.wrap, u, v, count, tls_next_level.data());
-    for (size_t i = 0; i < count; ++i) out[i] += (tls_next_level[i] - out[i]) * mip.t;
-  }
-  if (settings_.convention == HeightConvention::kDepth) {
-    for (size_t i = 0; i < count; ++i) out[i] = 1.0f - out[i];
-  }
 }
 
 int DisplacedSurfaceSource::EdgeLevel(uint32_t a, uint32_t b) const {
@@ -532,8 +502,8 @@ glm::vec3 DisplacedSurfaceSource::SurfaceNormal(const glm::vec3& normal, const g
   const int last = static_cast<int>(height_.levels.size()) - 1;
   const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
   const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
-  const float h_u = (HeightAt(uv + glm::vec2(du, 0.0f), lod) - HeightAt(uv - glm::vec2(du, 0.0f), lod)) / (2.0f * du);
-  const float h_v = (HeightAt(uv + glm::vec2(0.0f, dv), lod) - HeightAt(uv - glm::vec2(0.0f, dv), lod)) / (2.0f * dv);
+  const float h_u = (HeightAt(Map(), uv + glm::vec2(du, 0.0f), lod) - HeightAt(Map(), uv - glm::vec2(du, 0.0f), lod)) / (2.0f * du);
+  const float h_v = (HeightAt(Map(), uv + glm::vec2(0.0f, dv), lod) - HeightAt(Map(), uv - glm::vec2(0.0f, dv), lod)) / (2.0f * dv);
   // P' = P + o N with o = h scale + bias: to first order the displaced surface is the graph of o
   // over the tangent plane, whose normal is N - grad o, grad o = scale (h_u grad u + h_v grad v).
   // Dropped: o dN, which only divides the tilt by 1 + o * curvature (under 7% on bench-sphere).
@@ -574,6 +544,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
+  heights.group_lod = {fixed_lod ? settings_.height_lod : 0.0f, edge_lod[0], edge_lod[1], edge_lod[2], interior_lod};
   for (size_t i = 0; i < count; ++i) {
     const PatchPoint& p = pattern.points[i];
     ClipVertex& v = vertices[i];
@@ -602,9 +573,8 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
     } else {
       heights.interior.push_back(static_cast<uint32_t>(i));  // in SIMD below
     }
-    heights.lod[i] = p.corner >= 0 ? (fixed_lod ? settings_.height_lod : 0.0f)
-                     : p.edge >= 0  ? edge_lod[p.edge]
-                                    : interior_lod;
+    heights.group[i] = static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4);
+    heights.lod[i] = heights.group_lod[heights.group[i]];
   }
   const float* const corners[3] = {builder.Varyings(c[0]), builder.Varyings(c[1]), builder.Varyings(c[2])};
   InterpolateCorners(corners, kSurfaceVaryingCount, pattern.points.data(), heights.interior.data(),
@@ -624,6 +594,7 @@ DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeight
 void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   // Gradients are written for every point when surface normals are on, and never read otherwise.
   u.resize(count), v.resize(count), lod.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
+  group.resize(count);
   interior.clear();
 }
 
@@ -633,9 +604,10 @@ void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_no
   const size_t count = vertices.size();
   // One mip for all (uniform dicing, the bench): every height in SIMD batches.
   if (one_lod) {
-    HeightsAt(heights.u.data(), heights.v.data(), count, heights.lod[0], heights.height.data());
+    HeightsAt(Map(), heights.u.data(), heights.v.data(), count, heights.lod[0], heights.height.data());
   } else {
-    for (size_t i = 0; i < count; ++i) heights.height[i] = HeightAt(glm::vec2(heights.u[i], heights.v[i]), heights.lod[i]);
+    HeightsInGroups(Map(), heights.u.data(), heights.v.data(), heights.group.data(), count, heights.group_lod,
+                    heights.height.data());
   }
   for (size_t i = 0; i < count; ++i) {
     ClipVertex& v = vertices[i];

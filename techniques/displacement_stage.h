@@ -18,6 +18,7 @@
 #include <glm/glm.hpp>
 
 #include "rasterizer/geometry_source.h"
+#include "techniques/height_points.h"
 #include "techniques/surface_geometry.h"
 #include "techniques/surface_params.h"
 #include "techniques/technique.h"
@@ -100,26 +101,21 @@ class DisplacedSurfaceSource final : public GeometrySource {
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner);
   int EdgeLevel(uint32_t a, uint32_t b) const;
-  // The two mips a height LOD blends and the weight of the second.
-  struct MipBlend {
-    int l0, l1;
-    float t;
-  };
-  MipBlend MipBlendOf(float lod) const;
-  float HeightAt(glm::vec2 uv, float lod) const;
-  // HeightAt(u[i], v[i], lod) for i < count, in SIMD batches.
-  void HeightsAt(const float* u, const float* v, size_t count, float lod, float* out) const;
-  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD, for
+  HeightMap Map() const { return {height_, settings_.convention}; }
+  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD and
+  // LOD group (of a triangle patch diced adaptively: its corners, edge 0, 1, 2, its interior), for
   // surface normals its uv gradients, and which points are interpolated in SIMD (per thread,
   // reused from patch to patch).
   struct MicroVertexHeights {
     std::vector<float> u, v, lod, height;
+    std::vector<uint8_t> group;
+    std::array<float, 5> group_lod;
     std::vector<glm::vec3> grad_u, grad_v;
     std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
     void Resize(size_t count);
   };
   static MicroVertexHeights& ThreadHeights();
-  // Heights for every micro-vertex (SIMD when they share one LOD), then displacement along the
+  // Heights for every micro-vertex (SIMD batches, one LOD or group at a time), then displacement along the
   // interpolated normal and, for surface normals, the displaced surface's normal.
   void DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
                              std::vector<ClipVertex>& vertices) const;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "techniques/height_points.cpp"
@@ -149,5 +150,74 @@ void BilinearHeights(const TextureLevel& level, WrapMode wrap, const float* u, c
                      float* out) {
   HWY_DYNAMIC_DISPATCH(BilinearHeightsImpl)(level, wrap, u, v, count, out);
 }
+
+namespace {
+
+// The two mips a LOD blends and the weight of the second.
+struct MipBlend {
+  int l0, l1;
+  float t;
+};
+MipBlend MipBlendOf(const Texture& texture, float lod) {
+  const int last = static_cast<int>(texture.levels.size()) - 1;
+  const float l = std::clamp(std::isfinite(lod) ? lod : 0.0f, 0.0f, static_cast<float>(last));
+  const int l0 = static_cast<int>(l);
+  return {l0, std::min(l0 + 1, last), l - l0};
+}
+
+// Per thread: HeightsAt's second mip, HeightsInGroups' points sorted by group.
+struct HeightScratch {
+  std::vector<float> next_level;
+  std::vector<size_t> begin, next;
+  std::vector<uint32_t> order;
+  std::vector<float> u, v, height;
+};
+thread_local HeightScratch tls_scratch;
+
+}  // namespace
+
+float HeightAt(const HeightMap& map, glm::vec2 uv, float lod) {
+  const MipBlend mip = MipBlendOf(map.texture, lod);
+  float h = BilinearHeight(map.texture.levels[mip.l0], map.texture.wrap, uv);
+  if (mip.t > 0.0f) h += (BilinearHeight(map.texture.levels[mip.l1], map.texture.wrap, uv) - h) * mip.t;
+  return map.convention == HeightConvention::kDepth ? 1.0f - h : h;
+}
+
+void HeightsAt(const HeightMap& map, const float* u, const float* v, size_t count, float lod, float* out) {
+  const MipBlend mip = MipBlendOf(map.texture, lod);
+  BilinearHeights(map.texture.levels[mip.l0], map.texture.wrap, u, v, count, out);
+  if (mip.t > 0.0f) {
+    std::vector<float>& next = tls_scratch.next_level;
+    next.resize(count);
+    BilinearHeights(map.texture.levels[mip.l1], map.texture.wrap, u, v, count, next.data());
+    for (size_t i = 0; i < count; ++i) out[i] += (next[i] - out[i]) * mip.t;
+  }
+  if (map.convention == HeightConvention::kDepth) {
+    for (size_t i = 0; i < count; ++i) out[i] = 1.0f - out[i];
+  }
+}
+
+void HeightsInGroups(const HeightMap& map, const float* u, const float* v, const uint8_t* group, size_t count,
+                     std::span<const float> group_lod, float* out) {
+  // A counting sort of the points by group, then one HeightsAt per group on its points' copies.
+  HeightScratch& s = tls_scratch;
+  std::vector<size_t>& begin = s.begin;
+  begin.assign(group_lod.size() + 1, 0);
+  for (size_t i = 0; i < count; ++i) ++begin[group[i] + 1];
+  for (size_t g = 0; g < group_lod.size(); ++g) begin[g + 1] += begin[g];
+  s.order.resize(count), s.u.resize(count), s.v.resize(count), s.height.resize(count);
+  std::vector<size_t>& next = s.next;
+  next.assign(begin.begin(), begin.end() - 1);
+  for (size_t i = 0; i < count; ++i) {
+    const size_t k = next[group[i]]++;
+    s.order[k] = static_cast<uint32_t>(i), s.u[k] = u[i], s.v[k] = v[i];
+  }
+  for (size_t g = 0; g < group_lod.size(); ++g) {
+    const size_t first = begin[g], n = begin[g + 1] - first;
+    if (n > 0) HeightsAt(map, s.u.data() + first, s.v.data() + first, n, group_lod[g], s.height.data() + first);
+  }
+  for (size_t k = 0; k < count; ++k) out[s.order[k]] = s.height[k];
+}
+
 }  // namespace knurl
 #endif

@@ -1,14 +1,17 @@
-// Bilinear heights (the R channel of an RGBA8 level, in [0, 1]) at arbitrary points, for the
-// displacement stage's micro-vertices: one point at a time (the reference), and many points on
-// one level at once with SIMD gathers (Highway dynamic dispatch), bit for bit the same values.
-// The source file is compiled without floating-point contraction so the two stay equal on every
-// target.
+// Heights (the R channel of an RGBA8 height map, in [0, 1]) at arbitrary points, for the
+// displacement stage's micro-vertices: bilinear on one level and trilinear between two, one point
+// at a time (the reference), and many points at once with SIMD gathers (Highway dynamic dispatch),
+// bit for bit the same values. The source file is compiled without floating-point contraction so
+// the two stay equal on every target.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include <glm/vec2.hpp>
 
+#include "techniques/surface_params.h"
 #include "techniques/texture.h"
 
 namespace knurl {
@@ -26,5 +29,22 @@ float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv);
 // out[i] = BilinearHeight(level, wrap, (u[i], v[i])) for i < count.
 void BilinearHeights(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
                      float* out);
+
+// A height map as the displacement stage reads it: between the two mips around a LOD (clamped to
+// the chain, NaN read as 0), as a height whatever the map's convention (depth maps are flipped).
+struct HeightMap {
+  const Texture& texture;
+  HeightConvention convention;
+};
+float HeightAt(const HeightMap& map, glm::vec2 uv, float lod);
+
+// out[i] = HeightAt(map, (u[i], v[i]), lod) for i < count.
+void HeightsAt(const HeightMap& map, const float* u, const float* v, size_t count, float lod, float* out);
+
+// out[i] = HeightAt(map, (u[i], v[i]), group_lod[group[i]]) for i < count: the points of each
+// group are sampled together (adaptive dicing gives a patch's corners, each of its edges and its
+// interior a LOD of their own). Every group[i] must be < group_lod.size().
+void HeightsInGroups(const HeightMap& map, const float* u, const float* v, const uint8_t* group, size_t count,
+                     std::span<const float> group_lod, float* out);
 
 }  // namespace knurl

@@ -1,6 +1,7 @@
 // The displacement stage's batched heights (techniques/height_points.h) equal the one-point
 // reference bit for bit on every SIMD target, at ordinary, wrapped, huge and non-finite points, and
-// both are the bilinear blend of the four texels around the point.
+// both are the bilinear blend of the four texels around the point; heights sampled by LOD group
+// equal the one-point trilinear height of each point's own LOD.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -92,6 +93,46 @@ TEST_CASE("a micro-vertex height is the bilinear blend of the four texels around
           Approx(exact).margin(1e-5));
   }
   CHECK(BilinearHeight(level, WrapMode::kRepeat, glm::vec2(std::nanf(""), 0.5f)) == 0.0f);
+}
+
+TEST_CASE("heights sampled by LOD group equal each point's one-point trilinear height", "[displacement][simd]") {
+  // Groups as adaptive dicing makes them (5, one LOD each) and more, LODs between and on levels,
+  // past the chain, negative and NaN; points of each group scattered through the list, one group
+  // left empty.
+  const std::vector<float> group_lod = {0.0f, 1.37f, 2.0f, 5.5f, std::nanf(""), -1.0f, 9.0f, 3.999f};
+  const Points p = TestPoints(64, 64);
+  std::mt19937 rng(11);
+  std::vector<uint8_t> group(p.u.size());
+  for (uint8_t& g : group) {
+    do g = static_cast<uint8_t>(rng() % group_lod.size()); while (g == 2);
+  }
+  for (const HeightConvention convention : {HeightConvention::kHeight, HeightConvention::kDepth}) {
+    for (const WrapMode wrap : {WrapMode::kRepeat, WrapMode::kMirror}) {
+      const Texture texture = MakeMipmappedTexture(RandomLevel(64, 64, 21), 4, ColorSpace::kLinear, wrap, "random");
+      const HeightMap map{texture, convention};
+      std::vector<float> expected(p.u.size());
+      for (size_t i = 0; i < p.u.size(); ++i) expected[i] = HeightAt(map, glm::vec2(p.u[i], p.v[i]), group_lod[group[i]]);
+      INFO("wrap " << static_cast<int>(wrap) << (convention == HeightConvention::kDepth ? ", depth map" : ""));
+      ForEachTarget([&] {
+        std::vector<float> got(p.u.size() + 1, -1.0f);
+        HeightsInGroups(map, p.u.data(), p.v.data(), group.data(), p.u.size(), group_lod, got.data());
+        int differing = 0;
+        for (size_t i = 0; i < expected.size(); ++i) differing += std::memcmp(&got[i], &expected[i], sizeof(float)) != 0;
+        CHECK(differing == 0);
+        CHECK(got.back() == -1.0f);  // nothing past the points
+      });
+    }
+  }
+  // The mips are really blended: a LOD between two levels gives neither level's height.
+  const Texture texture = MakeMipmappedTexture(RandomLevel(64, 64, 21), 4, ColorSpace::kLinear, WrapMode::kRepeat, "r");
+  const HeightMap map{texture, HeightConvention::kHeight};
+  int blended = 0;
+  for (size_t i = 0; i < 100; ++i) {
+    const glm::vec2 uv(p.u[i], p.v[i]);
+    const float h = HeightAt(map, uv, 1.5f);
+    blended += h != HeightAt(map, uv, 1.0f) && h != HeightAt(map, uv, 2.0f);
+  }
+  CHECK(blended > 90);
 }
 
 }  // namespace
