@@ -295,33 +295,41 @@ struct MicroVertexBuilder {
   }
 };
 
-// The last pattern a thread tessellated, kept for the next patch: uniform dicing asks for the same
-// one every time, adaptive dicing often for its neighbour's.
+// Tessellation patterns by levels, per thread. Uniform dicing uses one; adaptive dicing a few
+// hundred (neighbouring patches share edge levels), each built once instead of for every patch.
+// Bounded: past kMaxIndices triangle indices held, the cache starts again.
 class PatternCache {
  public:
   const PatchTessellation& Triangle(const std::array<int, 3>& outer, int inner) {
-    const Key key{false, outer, inner};
-    if (!(valid_ && key == key_)) TessellateTriangle(outer, inner, pattern_);
-    key_ = key, valid_ = true;
-    return pattern_;
+    return Find(Key(false, outer, inner), [&](PatchTessellation& p) { TessellateTriangle(outer, inner, p); });
   }
   const PatchTessellation& Quad(int level) {
-    const Key key{true, {level, level, level}, level};
-    if (!(valid_ && key == key_)) TessellateQuad(level, pattern_);
-    key_ = key, valid_ = true;
-    return pattern_;
+    return Find(Key(true, {level, level, level}, level), [&](PatchTessellation& p) { TessellateQuad(level, p); });
   }
 
  private:
-  struct Key {
-    bool quad;
-    std::array<int, 3> outer;
-    int inner;
-    bool operator==(const Key&) const = default;
-  };
-  PatchTessellation pattern_;
-  Key key_{};
-  bool valid_ = false;
+  static constexpr size_t kMaxIndices = size_t{1} << 22;  // 16 MB of indices
+  static uint64_t Key(bool quad, const std::array<int, 3>& outer, int inner) {
+    const auto level = [](int l) { return static_cast<uint64_t>(static_cast<uint16_t>(l)); };
+    return uint64_t{quad} << 63 | level(outer[0]) | level(outer[1]) << 16 | level(outer[2]) << 32 | level(inner) << 48;
+  }
+  template <class Build>
+  const PatchTessellation& Find(uint64_t key, Build&& build) {
+    if (last_ != nullptr && key == last_key_) return *last_;
+    auto found = patterns_.find(key);
+    if (found == patterns_.end()) {
+      if (indices_ > kMaxIndices) patterns_.clear(), indices_ = 0;
+      found = patterns_.try_emplace(key).first;
+      build(found->second);
+      indices_ += found->second.triangles.size();
+    }
+    last_key_ = key, last_ = &found->second;
+    return *last_;
+  }
+  std::unordered_map<uint64_t, PatchTessellation> patterns_;
+  size_t indices_ = 0;
+  uint64_t last_key_ = 0;
+  const PatchTessellation* last_ = nullptr;
 };
 thread_local PatternCache tls_patterns;
 thread_local std::vector<ClipVertex> tls_vertices;
