@@ -5,7 +5,10 @@ alternately for --rounds rounds (the order flips every round, so neither rendere
 machine just warmed or just loaded by the other), takes the median of the per-run medians for each,
 compares their last frames with `knurl diff --json` (PSNR), prints a markdown table and writes it to
 bench/RESULTS.md with the CPU, date and driver. A renderer that fails on a workload reads "n/a" there;
-the other columns still fill in. Standard library only.
+the other columns still fill in. With sphere D selected it also times knurl's adaptive dicing
+(--dice-rates) against llvmpipe's uniform D, alternately, and measures every sphere D frame
+against the exact ray-marched image of the displaced surface (`knurl reference`). Standard library
+only.
 """
 
 import argparse
@@ -52,6 +55,8 @@ def parse_args():
                         help="subset of T,N,P,S,R,D")
     parser.add_argument("--threads", type=csv_list(None, int), default=[2, 1], help="e.g. 2,1")
     parser.add_argument("--rounds", type=int, default=5, help="alternating rounds per workload")
+    parser.add_argument("--dice-rates", type=csv_list(None, float), default=[1.0, 0.7],
+                        help="knurl's adaptive dicing rates (pixels) timed against sphere D")
     parser.add_argument("--frames", type=int, default=30, help="timed frames per run")
     parser.add_argument("--warmup", type=int, default=5, help="warm-up frames per run")
     parser.add_argument("--build-dir", type=Path, default=ROOT / "build")
@@ -64,6 +69,8 @@ def parse_args():
     args = parser.parse_args()
     if args.rounds < 1 or args.frames < 1 or args.warmup < 0 or any(t < 1 for t in args.threads):
         parser.error("--rounds, --frames and --threads must be >= 1, --warmup >= 0")
+    if any(not 0.25 <= rate <= 64 for rate in args.dice_rates):
+        parser.error("--dice-rates must lie in [0.25, 64] (knurl's --dice-rate range)")
     args.out_dir = args.out_dir or args.build_dir / "compare"
     return args
 
@@ -120,13 +127,14 @@ class Renderer:
         self.make_env = make_env
 
 
-def knurl_renderer(args):
+def knurl_renderer(args, name="knurl", extra=()):
     binary = args.build_dir / "knurl"
 
     def command(scene, technique, threads, png):
         return [binary, "bench", "--scene", f"bench-{scene}", "--technique", KNURL_TECHNIQUE[technique],
-                "--threads", threads, "--frames", args.frames, "--warmup", args.warmup, "--json", "-o", png]
-    return Renderer("knurl", binary, command, lambda threads: None)
+                "--threads", threads, "--frames", args.frames, "--warmup", args.warmup, "--json", "-o", png,
+                *extra]
+    return Renderer(name, binary, command, lambda threads: None)
 
 
 def llvmpipe_renderer(args):
@@ -171,6 +179,46 @@ def psnr(knurl_binary, a, b):
         return None
     value = parsed["psnr_db"]
     return float("inf") if value is None or value == "inf" else float(value)
+
+
+def adaptive_dicing(args, knurl, llvmpipe, threads):
+    """knurl's adaptive dicing of sphere D at each --dice-rates against llvmpipe's uniform D, and every
+    sphere D frame's PSNR against the exact image; returns markdown lines (empty if not measured)."""
+    reference = args.out_dir / "sphere_D_reference.png"
+    log("sphere D: the exact reference image")
+    result = subprocess.run([str(knurl.binary), "reference", "--scene", "bench-sphere", "--technique",
+                             "displacement", "--threads", str(threads), "-o", str(reference)],
+                            capture_output=True, text=True, timeout=RUN_TIMEOUT_S, stdin=subprocess.DEVNULL)
+    if result.returncode != 0 or not reference.exists():
+        log(f"  reference failed: {(result.stderr.strip().splitlines() or ['no output'])[-1]}")
+        return []
+    uniform = {name: args.out_dir / f"sphere_D_t{threads}_{name}.png" for name in ("knurl", "llvmpipe")}
+    table = ["| knurl dicing | knurl ms | llvmpipe ms (uniform 16) | ratio (llvmpipe / knurl) | "
+             "PSNR vs exact: knurl | PSNR vs exact: llvmpipe |", "|---|---|---|---|---|---|"]
+    table.append(f"| uniform 16 (the table above) | | | | {fmt_psnr(psnr(knurl.binary, uniform['knurl'], reference))} | "
+                 f"{fmt_psnr(psnr(knurl.binary, uniform['llvmpipe'], reference))} |")
+    for rate in args.dice_rates:
+        log(f"sphere D, knurl --dice-rate {rate:g}, threads={threads}")
+        adaptive = knurl_renderer(args, f"knurl-dice{rate:g}", ["--dice-rate", f"{rate:g}"])
+        measured = measure(args, [adaptive, llvmpipe], "sphere", "D", threads)
+        k, l = measured[adaptive.name], measured["llvmpipe"]
+        ratio = (f"{statistics.median(l['medians']) / statistics.median(k['medians']):.2f}"
+                 if k["medians"] and l["medians"] else "n/a")
+        table.append(f"| adaptive, --dice-rate {rate:g} | {fmt_ms(k['medians'])} | {fmt_ms(l['medians'])} | {ratio} | "
+                     f"{fmt_psnr(psnr(knurl.binary, k['png'], reference))} | "
+                     f"{fmt_psnr(psnr(knurl.binary, l['png'], reference))} |")
+    print("\n".join(table))
+    return [
+        "## Adaptive dicing (sphere D)",
+        "",
+        f"knurl's adaptive dicing (`--dice-rate`, micro-edges of about that many pixels) against llvmpipe's",
+        f"uniform level 16, {threads} threads, timed alternately as above; every frame against the exact",
+        "ray-marched image of the displaced surface (`knurl reference`, 9 samples per pixel), so",
+        "\"better or equal image\" reads as a PSNR at least llvmpipe's. Target: ratio >= 20.",
+        "",
+        *table,
+        "",
+    ]
 
 
 def fmt_ms(values):
@@ -236,6 +284,10 @@ def main():
                              "ratio": ratio, "psnr": value,
                              "errors": [f"{name}: {slot['error']}" for name, slot in result.items() if slot["error"]]})
 
+    adaptive_threads = 2 if 2 in args.threads else args.threads[0]
+    adaptive = (adaptive_dicing(args, knurl, llvmpipe, adaptive_threads)
+                if "sphere" in args.scenes and "D" in args.techniques and args.dice_rates else [])
+
     table = ["| scene | technique | threads | knurl ms | llvmpipe ms | ratio (llvmpipe / knurl) | PSNR dB |",
              "|---|---|---|---|---|---|---|"]
     for row in rows:
@@ -283,6 +335,7 @@ def main():
     errors = [f"- {r['scene']} {r['technique']} (threads {r['threads']}) {e}" for r in rows for e in r["errors"]]
     if errors:
         lines += ["Failed runs:", "", *errors, ""]
+    lines += adaptive
     lines += [
         "## llvmpipe frame checks",
         "",
