@@ -197,21 +197,25 @@ def adaptive_dicing(args, knurl, llvmpipe, threads):
              "PSNR vs exact: knurl | PSNR vs exact: llvmpipe |", "|---|---|---|---|---|---|"]
     table.append(f"| uniform 16 (the table above) | | | | {fmt_psnr(psnr(knurl.binary, uniform['knurl'], reference))} | "
                  f"{fmt_psnr(psnr(knurl.binary, uniform['llvmpipe'], reference))} |")
-    for rate in args.dice_rates:
-        log(f"sphere D, knurl --dice-rate {rate:g}, threads={threads}")
-        adaptive = knurl_renderer(args, f"knurl-dice{rate:g}", ["--dice-rate", f"{rate:g}"])
+    configs = [(rate, normals) for rate in args.dice_rates for normals in ("normal-map", "surface")]
+    for rate, normals in configs:
+        log(f"sphere D, knurl --dice-rate {rate:g} --displacement-normals {normals}, threads={threads}")
+        adaptive = knurl_renderer(args, f"knurl-dice{rate:g}-{normals}",
+                                  ["--dice-rate", f"{rate:g}", "--displacement-normals", normals])
         measured = measure(args, [adaptive, llvmpipe], "sphere", "D", threads)
         k, l = measured[adaptive.name], measured["llvmpipe"]
         ratio = (f"{statistics.median(l['medians']) / statistics.median(k['medians']):.2f}"
                  if k["medians"] and l["medians"] else "n/a")
-        table.append(f"| adaptive, --dice-rate {rate:g} | {fmt_ms(k['medians'])} | {fmt_ms(l['medians'])} | {ratio} | "
+        table.append(f"| adaptive, --dice-rate {rate:g}, {normals} normals | {fmt_ms(k['medians'])} | "
+                     f"{fmt_ms(l['medians'])} | {ratio} | "
                      f"{fmt_psnr(psnr(knurl.binary, k['png'], reference))} | "
                      f"{fmt_psnr(psnr(knurl.binary, l['png'], reference))} |")
     print("\n".join(table))
     return [
         "## Adaptive dicing (sphere D)",
         "",
-        f"knurl's adaptive dicing (`--dice-rate`, micro-edges of about that many pixels) against llvmpipe's",
+        "knurl's adaptive dicing (`--dice-rate`, micro-edges of about that many pixels; shaded from the",
+        "normal map or from the displaced surface's own normals, `--displacement-normals`) against llvmpipe's",
         f"uniform level 16, {threads} threads, timed alternately as above; every frame against the exact",
         "ray-marched image of the displaced surface (`knurl reference`, 9 samples per pixel), so",
         "\"better or equal image\" reads as a PSNR at least llvmpipe's. Target: ratio >= 20.",

@@ -505,13 +505,7 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
 }
 
 glm::vec3 DisplacedSurfaceSource::SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u,
-                                                const glm::vec3& grad_v, glm::vec2 uv, float lod) const {
-  // Central differences one texel of the sampled mip apart: the slope the displaced positions have.
-  const int last = static_cast<int>(height_.levels.size()) - 1;
-  const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
-  const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
-  const float h_u = (HeightAt(Map(), uv + glm::vec2(du, 0.0f), lod) - HeightAt(Map(), uv - glm::vec2(du, 0.0f), lod)) / (2.0f * du);
-  const float h_v = (HeightAt(Map(), uv + glm::vec2(0.0f, dv), lod) - HeightAt(Map(), uv - glm::vec2(0.0f, dv), lod)) / (2.0f * dv);
+                                                const glm::vec3& grad_v, float h_u, float h_v) const {
   // P' = P + o N with o = h scale + bias: to first order the displaced surface is the graph of o
   // over the tangent plane, whose normal is N - grad o, grad o = scale (h_u grad u + h_v grad v).
   // Dropped: o dN, which only divides the tilt by 1 + o * curvature (under 7% on bench-sphere).
@@ -606,24 +600,60 @@ void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   interior.clear();
 }
 
+void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, MicroVertexHeights& heights) const {
+  const size_t count = heights.u.size();
+  // For surface normals each point's height gradient comes from central differences one texel of
+  // its mip apart: those four neighbours are sampled with the points, in the same batches, as
+  // sets of `count` after them (+u, -u, +v, -v).
+  const size_t sets = surface_normals ? 5 : 1;
+  heights.sample_u.resize(sets * count), heights.sample_v.resize(sets * count), heights.sample_h.resize(sets * count);
+  float* su = heights.sample_u.data();
+  float* sv = heights.sample_v.data();
+  std::copy(heights.u.begin(), heights.u.end(), su);
+  std::copy(heights.v.begin(), heights.v.end(), sv);
+  if (surface_normals) {
+    const int last = static_cast<int>(height_.levels.size()) - 1;
+    heights.texel_u.resize(count), heights.texel_v.resize(count);
+    for (size_t i = 0; i < count; ++i) {
+      const float lod = heights.lod[i];
+      const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
+      const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
+      const float u = heights.u[i], v = heights.v[i];
+      su[count + i] = u + du, su[2 * count + i] = u - du, su[3 * count + i] = u, su[4 * count + i] = u;
+      sv[count + i] = v, sv[2 * count + i] = v, sv[3 * count + i] = v + dv, sv[4 * count + i] = v - dv;
+      heights.texel_u[i] = du, heights.texel_v[i] = dv;
+    }
+  }
+  float* sh = heights.sample_h.data();
+  if (one_lod) {  // uniform dicing, the bench: one mip for all
+    HeightsAt(Map(), su, sv, sets * count, heights.lod[0], sh);
+  } else {
+    heights.sample_group.resize(sets * count);
+    for (size_t set = 0; set < sets; ++set) {
+      std::copy(heights.group.begin(), heights.group.end(), heights.sample_group.begin() + set * count);
+    }
+    HeightsInGroups(Map(), su, sv, heights.sample_group.data(), sets * count, heights.group_lod, sh);
+  }
+  std::copy(sh, sh + count, heights.height.begin());
+  if (!surface_normals) return;
+  heights.slope_u.resize(count), heights.slope_v.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    heights.slope_u[i] = (sh[count + i] - sh[2 * count + i]) / (2.0f * heights.texel_u[i]);
+    heights.slope_v[i] = (sh[3 * count + i] - sh[4 * count + i]) / (2.0f * heights.texel_v[i]);
+  }
+}
+
 void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
                                                    std::vector<ClipVertex>& vertices) const {
   const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
-  const size_t count = vertices.size();
-  // One mip for all (uniform dicing, the bench): every height in SIMD batches.
-  if (one_lod) {
-    HeightsAt(Map(), heights.u.data(), heights.v.data(), count, heights.lod[0], heights.height.data());
-  } else {
-    HeightsInGroups(Map(), heights.u.data(), heights.v.data(), heights.group.data(), count, heights.group_lod,
-                    heights.height.data());
-  }
-  for (size_t i = 0; i < count; ++i) {
+  SampleHeights(one_lod, surface_normals, heights);
+  for (size_t i = 0; i < vertices.size(); ++i) {
     ClipVertex& v = vertices[i];
     builder.Displace(heights.height[i] * settings_.scale + settings_.bias, v);
     if (surface_normals) {
-      const glm::vec2 uv(heights.u[i], heights.v[i]);
-      builder.SetNormal(
-          SurfaceNormal(MicroVertexBuilder::UnitNormal(v), heights.grad_u[i], heights.grad_v[i], uv, heights.lod[i]), v);
+      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), heights.grad_u[i], heights.grad_v[i],
+                                      heights.slope_u[i], heights.slope_v[i]),
+                        v);
     }
   }
 }

@@ -112,16 +112,24 @@ class DisplacedSurfaceSource final : public GeometrySource {
     std::array<float, 5> group_lod;
     std::vector<glm::vec3> grad_u, grad_v;
     std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
+    // SampleHeights': the points sampled (with surface normals, their neighbours after them), and
+    // per point the neighbours' distance and the height's slopes along u and v.
+    std::vector<float> sample_u, sample_v, sample_h, texel_u, texel_v, slope_u, slope_v;
+    std::vector<uint8_t> sample_group;
     void Resize(size_t count);
   };
   static MicroVertexHeights& ThreadHeights();
-  // Heights for every micro-vertex (SIMD batches, one LOD or group at a time), then displacement along the
-  // interpolated normal and, for surface normals, the displaced surface's normal.
+  // Every micro-vertex's height, and for surface normals its slopes, in SIMD batches (one LOD, or
+  // one LOD group at a time).
+  void SampleHeights(bool one_lod, bool surface_normals, MicroVertexHeights& heights) const;
+  // SampleHeights, then displacement along the interpolated normal and, for surface normals, the
+  // displaced surface's normal.
   void DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
                              std::vector<ClipVertex>& vertices) const;
-  // Unit normal of the displaced surface at a micro-vertex (DisplacementNormals::kSurface).
-  glm::vec3 SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u, const glm::vec3& grad_v, glm::vec2 uv,
-                          float lod) const;
+  // Unit normal of the displaced surface at a micro-vertex (DisplacementNormals::kSurface), from
+  // the height's slopes along u and v.
+  glm::vec3 SurfaceNormal(const glm::vec3& normal, const glm::vec3& grad_u, const glm::vec3& grad_v, float h_u,
+                          float h_v) const;
   glm::vec2 UvOf(uint32_t index) const;
   float MicroEdgeLod(float uv_step) const;  // mip whose texel is one micro-edge long
   void ComputeUvGradients();
