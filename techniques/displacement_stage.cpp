@@ -602,40 +602,42 @@ void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
 
 void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, MicroVertexHeights& heights) const {
   const size_t count = heights.u.size();
+  const float* su = heights.u.data();
+  const float* sv = heights.v.data();
+  const uint8_t* groups = heights.group.data();
+  float* sh = heights.height.data();
   // For surface normals each point's height gradient comes from central differences one texel of
   // its mip apart: those four neighbours are sampled with the points, in the same batches, as
   // sets of `count` after them (+u, -u, +v, -v).
   const size_t sets = surface_normals ? 5 : 1;
-  heights.sample_u.resize(sets * count), heights.sample_v.resize(sets * count), heights.sample_h.resize(sets * count);
-  float* su = heights.sample_u.data();
-  float* sv = heights.sample_v.data();
-  std::copy(heights.u.begin(), heights.u.end(), su);
-  std::copy(heights.v.begin(), heights.v.end(), sv);
   if (surface_normals) {
-    const int last = static_cast<int>(height_.levels.size()) - 1;
+    heights.sample_u.resize(sets * count), heights.sample_v.resize(sets * count);
+    heights.sample_h.resize(sets * count), heights.sample_group.resize(sets * count);
     heights.texel_u.resize(count), heights.texel_v.resize(count);
+    float* nu = heights.sample_u.data();
+    float* nv = heights.sample_v.data();
+    const int last = static_cast<int>(height_.levels.size()) - 1;
     for (size_t i = 0; i < count; ++i) {
       const float lod = heights.lod[i];
       const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
       const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
       const float u = heights.u[i], v = heights.v[i];
-      su[count + i] = u + du, su[2 * count + i] = u - du, su[3 * count + i] = u, su[4 * count + i] = u;
-      sv[count + i] = v, sv[2 * count + i] = v, sv[3 * count + i] = v + dv, sv[4 * count + i] = v - dv;
+      nu[i] = u, nu[count + i] = u + du, nu[2 * count + i] = u - du, nu[3 * count + i] = u, nu[4 * count + i] = u;
+      nv[i] = v, nv[count + i] = v, nv[2 * count + i] = v, nv[3 * count + i] = v + dv, nv[4 * count + i] = v - dv;
       heights.texel_u[i] = du, heights.texel_v[i] = dv;
     }
+    for (size_t set = 0; !one_lod && set < sets; ++set) {
+      std::copy(heights.group.begin(), heights.group.end(), heights.sample_group.begin() + set * count);
+    }
+    su = nu, sv = nv, groups = heights.sample_group.data(), sh = heights.sample_h.data();
   }
-  float* sh = heights.sample_h.data();
   if (one_lod) {  // uniform dicing, the bench: one mip for all
     HeightsAt(Map(), su, sv, sets * count, heights.lod[0], sh);
   } else {
-    heights.sample_group.resize(sets * count);
-    for (size_t set = 0; set < sets; ++set) {
-      std::copy(heights.group.begin(), heights.group.end(), heights.sample_group.begin() + set * count);
-    }
-    HeightsInGroups(Map(), su, sv, heights.sample_group.data(), sets * count, heights.group_lod, sh);
+    HeightsInGroups(Map(), su, sv, groups, sets * count, heights.group_lod, sh);
   }
-  std::copy(sh, sh + count, heights.height.begin());
   if (!surface_normals) return;
+  std::copy(sh, sh + count, heights.height.begin());
   heights.slope_u.resize(count), heights.slope_v.resize(count);
   for (size_t i = 0; i < count; ++i) {
     heights.slope_u[i] = (sh[count + i] - sh[2 * count + i]) / (2.0f * heights.texel_u[i]);
