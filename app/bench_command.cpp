@@ -10,6 +10,7 @@
 #include "app/scene_options.h"
 #include "rasterizer/image_writer.h"
 #include "rasterizer/resolve.h"
+#include "rasterizer/tile_resolve.h"
 #include "scenes/scene_renderer.h"
 
 namespace knurl::cli {
@@ -34,7 +35,7 @@ Command AddBenchCommand(CLI::App& app) {
     FrameBuffer frame(scene_renderer.Width(), scene_renderer.Height());
     Renderer renderer(options->threads);
     const Encoding8 encoding = scene.linear_output ? Encoding8::kLinear : Encoding8::kSrgb;
-    std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
+    Rgba8Image pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
     const auto resolve = [&](int tile, const float* color, const float*, bool untouched) {
       ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data(), untouched);
     };

@@ -203,7 +203,7 @@ void BM_FillFullScreen(benchmark::State& state) {
   const DrawCommand draw{&source, test::ConstantColorShader(), &params, {}};
   FrameBuffer frame(kWidth, kHeight);
   Renderer renderer(threads);
-  std::vector<uint8_t> pixels(static_cast<size_t>(kWidth) * kHeight * 4);
+  Rgba8Image pixels(static_cast<size_t>(kWidth) * kHeight * 4);
   const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
     ResolveTileRgba8(color, frame.TileRectOf(tile), kWidth, Encoding8::kLinear, pixels.data(), untouched);
   };
@@ -235,7 +235,7 @@ void BM_TileResolve(benchmark::State& state) {
     float* color = frame.TileColor(tile);
     for (int i = 0; i < 4 * kPixelsPerTile; ++i) color[i] = value(rng);
   }
-  std::vector<uint8_t> pixels(static_cast<size_t>(kWidth) * kHeight * 4);
+  Rgba8Image pixels(static_cast<size_t>(kWidth) * kHeight * 4);
   for (auto _ : state) {
     for (int tile = 0; tile < frame.TileCount(); ++tile) {
       ResolveTileRgba8(frame.TileColor(tile), frame.TileRectOf(tile), kWidth, encoding,

@@ -66,7 +66,7 @@ void CheckWritableImagePath(const std::string& path) {
   if (fs::is_directory(path)) throw std::runtime_error("output '" + path + "' is a folder");
 }
 
-void WriteImageRgba8(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba) {
+void WriteImageRgba8(const std::string& path, int width, int height, std::span<const uint8_t> rgba) {
   WriteAtomically(path, width, height, OIIO::TypeDesc::UINT8, rgba.data());
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,7 @@ bool IsFloatImagePath(const std::string& path);  // .exr
 void CheckWritableImagePath(const std::string& path);
 
 // Writes an RGBA8 or RGBA float (4 channels) image atomically. Throws std::runtime_error.
-void WriteImageRgba8(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba);
+void WriteImageRgba8(const std::string& path, int width, int height, std::span<const uint8_t> rgba);
 void WriteImageRgbaFloat(const std::string& path, int width, int height, const std::vector<float>& rgba);
 
 // Resolves `frame` as the extension asks (8-bit with `encoding`, or float) and writes it.

@@ -23,6 +23,46 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> ToUnorm8(D d, hn::Vec<D> v) {
   return hn::BitCast(hn::RebindToUnsigned<D>(), hn::ConvertTo(di, hn::MulAdd(clamped, hn::Set(d, 255.0f), hn::Set(d, 0.5f))));
 }
 
+#if HWY_TARGET <= HWY_AVX3
+// A whole-width tile on AVX-512 whose rows start on cache lines: 16x4 pixels at a time (4 blocks),
+// each block's quad-major lanes permuted to rows, the four blocks' rows transposed into 64-byte
+// image rows and written with streaming stores. Whole lines written around the cache: the image
+// is not read first (no read-for-ownership) and does not evict the tiles being shaded.
+void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
+                                  uint8_t* HWY_RESTRICT rgba) {
+  const hn::Full512<float> d;
+  const __m512i quad_to_row = _mm512_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15);
+  for (int by = 0; by < rect.height; by += 4) {
+    for (int bx = 0; bx < kTileSize; bx += 16) {
+      __m512i rows[4];  // block b's four rows of four pixels
+      for (int b = 0; b < 4; ++b) {
+        const int offset = SwizzledPixelOffset(bx + 4 * b, by);
+        const auto r = ToUnorm8(d, hn::Load(d, color + offset));
+        const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset));
+        const auto bl = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset));
+        const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset));
+        const auto word = hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(bl), hn::ShiftLeft<24>(a)));
+        rows[b] = _mm512_permutexvar_epi32(quad_to_row, word.raw);
+      }
+      // Image row y of these 16 pixels: the y-th 128-bit row of blocks 0, 1, 2, 3.
+      const __m512i low01 = _mm512_shuffle_i32x4(rows[0], rows[1], _MM_SHUFFLE(1, 0, 1, 0));
+      const __m512i low23 = _mm512_shuffle_i32x4(rows[2], rows[3], _MM_SHUFFLE(1, 0, 1, 0));
+      const __m512i high01 = _mm512_shuffle_i32x4(rows[0], rows[1], _MM_SHUFFLE(3, 2, 3, 2));
+      const __m512i high23 = _mm512_shuffle_i32x4(rows[2], rows[3], _MM_SHUFFLE(3, 2, 3, 2));
+      const __m512i image_rows[4] = {_mm512_shuffle_i32x4(low01, low23, _MM_SHUFFLE(2, 0, 2, 0)),
+                                     _mm512_shuffle_i32x4(low01, low23, _MM_SHUFFLE(3, 1, 3, 1)),
+                                     _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(2, 0, 2, 0)),
+                                     _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(3, 1, 3, 1))};
+      for (int y = 0; y < 4 && by + y < rect.height; ++y) {
+        uint8_t* row = rgba + static_cast<size_t>(rect.y0 + by + y) * row_bytes + static_cast<size_t>(rect.x0 + bx) * 4;
+        _mm512_stream_si512(reinterpret_cast<__m512i*>(row), image_rows[y]);
+      }
+    }
+  }
+  _mm_sfence();  // streamed lines reach memory before the tile is reported done
+}
+#endif
+
 // `uniform_rows`: only the first column of 4x4 blocks is converted, the rows' first pixels repeated.
 void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, int image_width,
                        uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
@@ -30,6 +70,13 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   const hn::RebindToUnsigned<decltype(d)> du;
   const size_t n = hn::Lanes(d);
   const size_t row_bytes = static_cast<size_t>(image_width) * 4;
+#if HWY_TARGET <= HWY_AVX3
+  const uintptr_t first_row = reinterpret_cast<uintptr_t>(rgba + static_cast<size_t>(rect.y0) * row_bytes) + rect.x0 * 4u;
+  if (!uniform_rows && rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
+    ResolveWholeTileRowsStreamed(color, rect, row_bytes, rgba);
+    return;
+  }
+#endif
   alignas(64) uint32_t packed[16];
   const int converted_width = uniform_rows ? std::min(rect.width, 4) : rect.width;
   for (int by = 0; by < rect.height; by += 4) {

@@ -2,7 +2,10 @@
 // Called by the renderer right after a tile's last draw, while the tile is in cache.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
+#include <vector>
 
 #include "rasterizer/resolve.h"  // Encoding8
 
@@ -17,7 +20,23 @@ struct TileRect {
 // `image_width` pixels per row, row 0 = top. `uniform_rows`: every row of the tile is one colour
 // (a tile holding only the clear): each row's first pixel is converted and repeated, the same bytes
 // at a fraction of the reads.
+// On AVX-512, whole-width tiles whose rows start on 64-byte lines are written with streaming
+// stores (no read of the image's lines first): give the image that alignment (Rgba8Image).
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
                       uint8_t* rgba, bool uniform_rows = false);
+
+// An RGBA8 image on 64-byte lines: every tile row starts on a line when the width is a multiple
+// of 16 pixels (1920 is).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  CacheLineAllocator() = default;
+  template <class U>
+  explicit CacheLineAllocator(const CacheLineAllocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
+  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t{64}); }
+  bool operator==(const CacheLineAllocator&) const = default;
+};
+using Rgba8Image = std::vector<uint8_t, CacheLineAllocator<uint8_t>>;
 
 }  // namespace knurl

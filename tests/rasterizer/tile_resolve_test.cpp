@@ -1,0 +1,97 @@
+// The tile resolve (rasterizer/tile_resolve.h) equals OpenGL's per-pixel UNORM8 conversion of the
+// swizzled float tile on every SIMD target: whole-width tiles on 64-byte rows (streamed on
+// AVX-512), partial tiles, rows off the line alignment and uniform rows, writing no byte outside
+// the tile.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "rasterizer/frame_buffer.h"
+#include "rasterizer/tile_resolve.h"
+#include "tests/for_each_target.h"
+
+namespace knurl::test {
+namespace {
+
+constexpr uint8_t kUntouched = 0xA5;
+
+// Tile colour as the renderer holds it: vector-aligned (the resolve loads whole vectors).
+using TileColor = std::vector<float, CacheLineAllocator<float>>;
+
+// Four planes of random values, some outside [0, 1], NaN and infinite.
+TileColor RandomTile(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(-0.2f, 1.2f);
+  TileColor color(4 * kPixelsPerTile);
+  for (float& c : color) c = value(rng);
+  color[7] = std::numeric_limits<float>::quiet_NaN();
+  color[kPixelsPerTile + 100] = std::numeric_limits<float>::infinity();
+  color[2 * kPixelsPerTile + 3000] = -std::numeric_limits<float>::infinity();
+  color[3 * kPixelsPerTile + 4095] = 0.5f / 255.0f;  // exactly between two codes: rounds up
+  return color;
+}
+
+// Every row of the tile one colour, its first pixel's (what a tile holding only a clear is).
+TileColor UniformRows(TileColor color) {
+  for (int y = 0; y < kTileSize; ++y) {
+    for (int x = 1; x < kTileSize; ++x) {
+      for (int c = 0; c < 4; ++c) {
+        color[c * kPixelsPerTile + SwizzledPixelOffset(x, y)] = color[c * kPixelsPerTile + SwizzledPixelOffset(0, y)];
+      }
+    }
+  }
+  return color;
+}
+
+// The image `image_width` x `rows` with the tile at `rect` resolved as OpenGL would, every other
+// byte kUntouched.
+std::vector<uint8_t> Expected(const TileColor& color, const TileRect& rect, int image_width, int rows) {
+  std::vector<uint8_t> image(static_cast<size_t>(image_width) * rows * 4, kUntouched);
+  for (int y = 0; y < rect.height; ++y) {
+    for (int x = 0; x < rect.width; ++x) {
+      const int o = SwizzledPixelOffset(x, y);
+      for (int c = 0; c < 4; ++c) {
+        image[(static_cast<size_t>(rect.y0 + y) * image_width + rect.x0 + x) * 4 + c] =
+            ToUnorm8(color[c * kPixelsPerTile + o]);
+      }
+    }
+  }
+  return image;
+}
+
+TEST_CASE("the tile resolve equals the per-pixel UNORM8 conversion on every target", "[resolve][simd]") {
+  const TileColor random = RandomTile(3), uniform = UniformRows(random);
+  constexpr int kWidth = 192, kRows = 130;  // 768-byte rows: 64-byte multiples
+  struct Case {
+    TileRect rect;
+    size_t misalign;  // bytes the image starts past a 64-byte line
+    bool uniform_rows;
+  };
+  const Case cases[] = {
+      {{64, 0, 64, 64}, 0, false},    // whole tile on lines: streamed on AVX-512
+      {{128, 64, 64, 64}, 0, false},  // the same at another tile
+      {{0, 128, 64, 2}, 0, false},    // whole width, two rows (the frame's last)
+      {{128, 0, 40, 64}, 0, false},   // partial width
+      {{64, 0, 64, 64}, 4, false},    // whole tile, rows off the lines
+      {{0, 64, 64, 37}, 0, true},     // uniform rows
+  };
+  for (const Case& c : cases) {
+    INFO("tile at " << c.rect.x0 << "," << c.rect.y0 << " " << c.rect.width << "x" << c.rect.height << ", misaligned by "
+                    << c.misalign << (c.uniform_rows ? ", uniform rows" : ""));
+    const TileColor& color = c.uniform_rows ? uniform : random;
+    const std::vector<uint8_t> expected = Expected(color, c.rect, kWidth, kRows);
+    ForEachTarget([&] {
+      Rgba8Image storage(expected.size() + 64, kUntouched);
+      uint8_t* image = storage.data() + c.misalign;
+      ResolveTileRgba8(color.data(), c.rect, kWidth, Encoding8::kLinear, image, c.uniform_rows);
+      CHECK(std::vector<uint8_t>(image, image + expected.size()) == expected);
+      CHECK(storage[expected.size() + c.misalign] == kUntouched);  // nothing written past the image
+    });
+  }
+}
+
+}  // namespace
+}  // namespace knurl::test
