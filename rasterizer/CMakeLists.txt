@@ -3,5 +3,6 @@ file(GLOB knurl_rasterizer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(knurl_rasterizer STATIC ${knurl_rasterizer_sources})
 target_include_directories(knurl_rasterizer PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(knurl_rasterizer PUBLIC glm::glm hwy::hwy TBB::tbb OpenImageIO::OpenImageIO)
-# The SIMD projection must equal ClipOutcode and ProjectVertex bit for bit (vertex_projection.cpp).
-set_source_files_properties(vertex_projection.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The SIMD projection must equal ClipOutcode and ProjectVertex bit for bit (vertex_projection.cpp);
+# a gradient clear must be the same on every target (tile_clear.cpp).
+set_source_files_properties(vertex_projection.cpp tile_clear.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

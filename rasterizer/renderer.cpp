@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 
 #include "rasterizer/clipper.h"
+#include "rasterizer/tile_clear.h"
 #include "rasterizer/thread_sanitizer.h"
 
 namespace knurl {
@@ -20,25 +21,6 @@ namespace {
 // Chunks binned before the tiles are drained: 8 per thread keeps both threads busy with uneven
 // chunks while bounding binned memory to a few dozen chunks.
 constexpr size_t kChunksPerWavePerThread = 8;
-
-// Clears the tile whose top row is frame row `tile_y0` of a frame `frame_height` rows high.
-void ClearTileBuffers(float* color, float* depth, const ClearColor& clear, int tile_y0, int frame_height) {
-  std::fill_n(depth, kPixelsPerTile, 1.0f);
-  if (clear.top == clear.bottom) {
-    for (int channel = 0; channel < 4; ++channel) {
-      std::fill_n(color + channel * kPixelsPerTile, kPixelsPerTile, clear.top[channel]);
-    }
-    return;
-  }
-  for (int y = 0; y < kTileSize; ++y) {
-    // Rows below the frame are cleared too (never resolved): t past 1 is harmless.
-    const float t = (static_cast<float>(tile_y0 + y) + 0.5f) / static_cast<float>(frame_height);
-    const glm::vec4 row = clear.top + (clear.bottom - clear.top) * t;
-    for (int x = 0; x < kTileSize; ++x) {
-      for (int channel = 0; channel < 4; ++channel) color[channel * kPixelsPerTile + SwizzledPixelOffset(x, y)] = row[channel];
-    }
-  }
-}
 
 struct ChunkRef {
   size_t draw;
@@ -168,13 +150,13 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                 job.color = scratch->color.get();
                 job.depth = scratch->depth.get();
                 if (!scratch->Holds(clear, tile_y0, target.Height())) {
-                  ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
+                  ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
                 }
                 scratch->Remember(clear, tile_y0, target.Height());
               } else {
                 job.color = target.TileColor(tile);
                 job.depth = target.TileDepth(tile);
-                if (!cleared) ClearTileBuffers(job.color, job.depth, clear, tile_y0, target.Height());
+                if (!cleared) ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
               }
               job.tile_x0 = (tile % target.TilesX()) * kTileSize;
               job.tile_y0 = tile_y0;
