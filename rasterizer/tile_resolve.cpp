@@ -24,26 +24,42 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> ToUnorm8(D d, hn::Vec<D> v) {
 }
 
 #if HWY_TARGET <= HWY_AVX3
-// A whole-width tile on AVX-512 whose rows start on cache lines: 16x4 pixels at a time (4 blocks),
-// each block's quad-major lanes permuted to rows, the four blocks' rows transposed into 64-byte
-// image rows and written with streaming stores. Whole lines written around the cache: the image
-// is not read first (no read-for-ownership) and does not evict the tiles being shaded.
-void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
-                                  uint8_t* HWY_RESTRICT rgba) {
+// The 16 pixels of 4x4 block (bx, by) as RGBA8 words, row by row (lanes 4y .. 4y + 3: row y).
+HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
   const hn::Full512<float> d;
+  const int offset = SwizzledPixelOffset(bx, by);
+  const auto r = ToUnorm8(d, hn::Load(d, color + offset));
+  const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset));
+  const auto b = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset));
+  const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset));
+  const auto word = hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
   const __m512i quad_to_row = _mm512_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15);
+  return _mm512_permutexvar_epi32(quad_to_row, word.raw);
+}
+
+// A whole-width tile on AVX-512 whose rows start on cache lines: 16x4 pixels at a time (4 blocks),
+// the four blocks' rows transposed into 64-byte image rows and written with streaming stores, or,
+// for uniform rows, each row's first pixel repeated over its four lines. Whole lines written around
+// the cache: the image is not read first (no read-for-ownership) and does not evict the tiles
+// being shaded.
+void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
+                                  uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+  const auto stream = [&](int y, int x, __m512i pixels) {
+    uint8_t* at = rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
+    _mm512_stream_si512(reinterpret_cast<__m512i*>(at), pixels);
+  };
   for (int by = 0; by < rect.height; by += 4) {
-    for (int bx = 0; bx < kTileSize; bx += 16) {
-      __m512i rows[4];  // block b's four rows of four pixels
-      for (int b = 0; b < 4; ++b) {
-        const int offset = SwizzledPixelOffset(bx + 4 * b, by);
-        const auto r = ToUnorm8(d, hn::Load(d, color + offset));
-        const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset));
-        const auto bl = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset));
-        const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset));
-        const auto word = hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(bl), hn::ShiftLeft<24>(a)));
-        rows[b] = _mm512_permutexvar_epi32(quad_to_row, word.raw);
+    if (uniform_rows) {
+      const __m512i rows = BlockRows(color, 0, by);
+      for (int y = 0; y < 4 && by + y < rect.height; ++y) {
+        const __m512i row = _mm512_permutexvar_epi32(_mm512_set1_epi32(4 * y), rows);
+        for (int x = 0; x < kTileSize; x += 16) stream(by + y, x, row);
       }
+      continue;
+    }
+    for (int bx = 0; bx < kTileSize; bx += 16) {
+      const __m512i rows[4] = {BlockRows(color, bx, by), BlockRows(color, bx + 4, by), BlockRows(color, bx + 8, by),
+                               BlockRows(color, bx + 12, by)};
       // Image row y of these 16 pixels: the y-th 128-bit row of blocks 0, 1, 2, 3.
       const __m512i low01 = _mm512_shuffle_i32x4(rows[0], rows[1], _MM_SHUFFLE(1, 0, 1, 0));
       const __m512i low23 = _mm512_shuffle_i32x4(rows[2], rows[3], _MM_SHUFFLE(1, 0, 1, 0));
@@ -53,10 +69,7 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
                                      _mm512_shuffle_i32x4(low01, low23, _MM_SHUFFLE(3, 1, 3, 1)),
                                      _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(2, 0, 2, 0)),
                                      _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(3, 1, 3, 1))};
-      for (int y = 0; y < 4 && by + y < rect.height; ++y) {
-        uint8_t* row = rgba + static_cast<size_t>(rect.y0 + by + y) * row_bytes + static_cast<size_t>(rect.x0 + bx) * 4;
-        _mm512_stream_si512(reinterpret_cast<__m512i*>(row), image_rows[y]);
-      }
+      for (int y = 0; y < 4 && by + y < rect.height; ++y) stream(by + y, bx, image_rows[y]);
     }
   }
   _mm_sfence();  // streamed lines reach memory before the tile is reported done
@@ -72,8 +85,8 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   const size_t row_bytes = static_cast<size_t>(image_width) * 4;
 #if HWY_TARGET <= HWY_AVX3
   const uintptr_t first_row = reinterpret_cast<uintptr_t>(rgba + static_cast<size_t>(rect.y0) * row_bytes) + rect.x0 * 4u;
-  if (!uniform_rows && rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
-    ResolveWholeTileRowsStreamed(color, rect, row_bytes, rgba);
+  if (rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
+    ResolveWholeTileRowsStreamed(color, rect, row_bytes, rgba, uniform_rows);
     return;
   }
 #endif
