@@ -50,7 +50,7 @@ struct SurfaceFunctor {
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
-      const UvFootprint uv = UvWithDerivatives(in);
+      const UvFootprint uv = UvWithDerivatives(in, p.albedo);
       const Vec3 position = VaryingVec3(in, kVaryingPosition);
       const LightSample light_sample = SampleLight(p.light, position);
       const Vec3& light = light_sample.l;
@@ -138,7 +138,7 @@ struct SurfaceFunctor {
 
   HWY_INLINE Setting Look(const Fragments& in) const {
     Setting s;
-    s.uv = UvWithDerivatives(in);
+    s.uv = UvWithDerivatives(in, p.albedo);
     s.position = VaryingVec3(in, kVaryingPosition);
     s.view = Normalize(Sub(Splat(p.eye), s.position));
     s.light_sample = SampleLight(p.light, s.position);

@@ -168,15 +168,22 @@ HWY_INLINE Rgba BlinnPhong(const Lighting& light, const Rgba& albedo, const Vec3
 struct UvFootprint {
   VF u, v;
   VF dudx, dvdx, dudy, dvdy;
+  // The LOD on textures whose level 0 is lod_width x lod_height texels: a material's maps mostly
+  // share one size, so it is computed once per batch rather than once per map.
+  float lod_width = 0.0f, lod_height = 0.0f;
+  VF lod;
 };
-HWY_INLINE UvFootprint UvWithDerivatives(const Fragments& in) {
+HWY_INLINE UvFootprint UvWithDerivatives(const Fragments& in, const TextureView& sized_like) {
   UvFootprint f;
   f.u = in.Varying(kVaryingUv);
   f.v = in.Varying(kVaryingUv + 1);
   f.dudx = Ddx(f.u), f.dvdx = Ddx(f.v), f.dudy = Ddy(f.u), f.dvdy = Ddy(f.v);
+  f.lod_width = sized_like.level_widthf[0], f.lod_height = sized_like.level_heightf[0];
+  f.lod = TextureLod(sized_like, f.dudx, f.dvdx, f.dudy, f.dvdy);
   return f;
 }
 HWY_INLINE VF LodOf(const TextureView& t, const UvFootprint& f) {
+  if (t.level_widthf[0] == f.lod_width && t.level_heightf[0] == f.lod_height) return f.lod;
   return TextureLod(t, f.dudx, f.dvdx, f.dudy, f.dvdy);
 }
 // A surface texture at (u, v) with the footprint of the unperturbed uv (textureGrad): trilinear, or

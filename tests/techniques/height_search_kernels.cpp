@@ -14,6 +14,7 @@
 #include <hwy/highway.h>
 
 #include "techniques/height_search-inl.h"
+#include "techniques/surface_shading-inl.h"
 #include "techniques/texture_sampler-inl.h"
 #include "tests/techniques/lane_io-inl.h"
 
@@ -172,13 +173,16 @@ std::vector<glm::vec4> Anisotropic(const TextureView& texture, const std::vector
   return out;
 }
 
-std::vector<float> QuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv) {
+std::vector<float> QuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv, const TextureView& sized_like) {
   const DF df;
   std::vector<float> out(uv.size());
   // Batches start at multiples of N (itself a multiple of 4), so every real quad stays whole.
   for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
-    const VF u = LoadU(uv, i), v = LoadV(uv, i);
-    const VF lod = kn::TextureLod(texture, kn::Ddx(u), kn::Ddx(v), kn::Ddy(u), kn::Ddy(v));
+    VF varyings[kMaxVaryings];
+    varyings[kVaryingUv] = LoadU(uv, i), varyings[kVaryingUv + 1] = LoadV(uv, i);
+    kn::Fragments in;
+    in.varyings = varyings;
+    const VF lod = kn::LodOf(texture, kn::UvWithDerivatives(in, sized_like));
     StoreLanes(lod, i, out, [](float& o, float x) { o = x; });
   }
   return out;
@@ -212,7 +216,7 @@ std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::ve
                                    const std::vector<glm::vec2>&, const std::vector<glm::vec2>&, int) {
   return {};
 }
-std::vector<float> QuadLod(const TextureView&, const std::vector<glm::vec2>&) { return {}; }
+std::vector<float> QuadLod(const TextureView&, const std::vector<glm::vec2>&, const TextureView&) { return {}; }
 #endif  // HWY_TARGET != HWY_SCALAR
 
 }  // namespace HWY_NAMESPACE
@@ -274,8 +278,9 @@ std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<glm::vec2>& uv) {
   return HWY_DYNAMIC_DISPATCH(HeightBilinear)(texture, levels, uv);
 }
-std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv) {
-  return HWY_DYNAMIC_DISPATCH(QuadLod)(texture, uv);
+std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                              const TextureView& sized_like) {
+  return HWY_DYNAMIC_DISPATCH(QuadLod)(texture, uv, sized_like);
 }
 std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
                                             const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,

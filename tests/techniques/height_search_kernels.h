@@ -80,8 +80,11 @@ std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const st
                                             const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,
                                             int max_aniso);
 
-// TextureLod from coarse quad derivatives (Ddx, Ddy), as the functors take it: uv holds 2x2 quads
-// of four consecutive entries, pixels (0,0), (1,0), (0,1), (1,1); the size is a multiple of 4.
-std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv);
+// The LOD on `texture` from coarse quad derivatives (Ddx, Ddy), as the functors take it: the
+// footprint of uv (UvWithDerivatives, which keeps the LOD for textures sized like `sized_like`),
+// then LodOf. uv holds 2x2 quads of four consecutive entries, pixels (0,0), (1,0), (0,1), (1,1);
+// the size is a multiple of 4.
+std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                              const TextureView& sized_like);
 
 }  // namespace knurl::test

@@ -663,9 +663,15 @@ TEST_CASE("SIMD TextureLod from quad derivatives equals the reference on a persp
     }
   }
   const Texture texture = RandomTexture(35, WrapMode::kRepeat, ColorSpace::kLinear);
-  ForEachTarget([&] {
+  // The footprint keeps the LOD of one texture size: a texture of that size reads it, one of
+  // another size computes its own.
+  const Texture other_size = MakeMipmappedTexture({16, 16, std::vector<uint32_t>(256, 0xFF808080u)}, 4,
+                                                  ColorSpace::kLinear, WrapMode::kRepeat, "16x16");
+  const PackedTexture packed_other(other_size, PackedTexture::Layout::kRgba8);
+  for (const bool same_size : {true, false}) ForEachTarget([&] {
     const PackedTexture packed(texture, PackedTexture::Layout::kRgba8);
-    const std::vector<float> lods = RunQuadLod(packed.View(), uv);
+    const std::vector<float> lods = RunQuadLod(packed.View(), uv, same_size ? packed.View() : packed_other.View());
+    INFO((same_size ? "the footprint's LOD is the texture's own" : "the footprint's LOD is another size's"));
     REQUIRE(lods.size() == uv.size());
     double max_error = 0.0, min_lod = 1e9, max_lod = -1e9;
     for (size_t q = 0; q < uv.size(); q += 4) {
@@ -712,7 +718,7 @@ TEST_CASE("the LOD matches the analytic footprint: 4 texels per pixel is exactly
   }
   ForEachTarget([&] {
     const PackedTexture packed(texture, PackedTexture::Layout::kRgba8);
-    const std::vector<float> lods = RunQuadLod(packed.View(), uv);
+    const std::vector<float> lods = RunQuadLod(packed.View(), uv, packed.View());
     REQUIRE(lods.size() == uv.size());
     INFO("facing the viewer: LOD " << lods[0] << " - 2 = " << lods[0] - 2.0f);
     CHECK(lods[0] == 2.0f);
