@@ -204,8 +204,7 @@ def adaptive_dicing(args, knurl, llvmpipe, threads):
                                   ["--dice-rate", f"{rate:g}", "--displacement-normals", normals])
         measured = measure(args, [adaptive, llvmpipe], "sphere", "D", threads)
         k, l = measured[adaptive.name], measured["llvmpipe"]
-        ratio = (f"{statistics.median(l['medians']) / statistics.median(k['medians']):.2f}"
-                 if k["medians"] and l["medians"] else "n/a")
+        ratio = fmt_ratio(l["medians"], k["medians"])
         table.append(f"| adaptive, --dice-rate {rate:g}, {normals} normals | {fmt_ms(k['medians'])} | "
                      f"{fmt_ms(l['medians'])} | {ratio} | "
                      f"{fmt_psnr(psnr(knurl.binary, k['png'], reference))} | "
@@ -223,6 +222,12 @@ def adaptive_dicing(args, knurl, llvmpipe, threads):
         *table,
         "",
     ]
+
+
+def fmt_ratio(llvmpipe_medians, knurl_medians):
+    if not (llvmpipe_medians and knurl_medians):
+        return "n/a"
+    return f"{statistics.median(llvmpipe_medians) / statistics.median(knurl_medians):.2f}"
 
 
 def fmt_ms(values):
@@ -281,8 +286,7 @@ def main():
                     driver = {key: l["last"].get(key) for key in ("renderer_string", "gl_version")}
                     frame_checks[(scene, technique)] = (l["last"].get("primitives"), l["last"].get("coverage"))
                 value = psnr(knurl.binary, k["png"], l["png"]) if k["last"] and l["last"] else None
-                ratio = (f"{statistics.median(l['medians']) / statistics.median(k['medians']):.2f}"
-                         if k["medians"] and l["medians"] else "n/a")
+                ratio = fmt_ratio(l["medians"], k["medians"])
                 rows.append({"scene": scene, "technique": technique, "threads": threads,
                              "knurl": fmt_ms(k["medians"]), "llvmpipe": fmt_ms(l["medians"]),
                              "ratio": ratio, "psnr": value,

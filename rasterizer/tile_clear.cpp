@@ -21,7 +21,7 @@ void FillPlane(float* HWY_RESTRICT plane, float value) {
 }
 
 void ClearTileBuffersImpl(float* HWY_RESTRICT color, float* HWY_RESTRICT depth, const glm::vec4& top,
-                   const glm::vec4& bottom, int tile_y0, int frame_height) {
+                          const glm::vec4& bottom, int tile_y0, int frame_height) {
   FillPlane(depth, 1.0f);
   if (top == bottom) {
     for (int channel = 0; channel < 4; ++channel) FillPlane(color + channel * kPixelsPerTile, top[channel]);
@@ -45,7 +45,7 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(ClearTileBuffersImpl);
 void ClearTileBuffers(float* color, float* depth, const glm::vec4& top, const glm::vec4& bottom, int tile_y0,
-               int frame_height) {
+                      int frame_height) {
   HWY_DYNAMIC_DISPATCH(ClearTileBuffersImpl)(color, depth, top, bottom, tile_y0, frame_height);
 }
 }  // namespace knurl

@@ -12,6 +12,6 @@ namespace knurl {
 // frame row `tile_y0` of a frame `frame_height` rows high. `color`: 4 planes of kPixelsPerTile
 // floats, `depth`: one; both vector-aligned.
 void ClearTileBuffers(float* color, float* depth, const glm::vec4& top, const glm::vec4& bottom, int tile_y0,
-               int frame_height);
+                      int frame_height);
 
 }  // namespace knurl

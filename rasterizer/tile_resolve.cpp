@@ -23,16 +23,20 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> ToUnorm8(D d, hn::Vec<D> v) {
   return hn::BitCast(hn::RebindToUnsigned<D>(), hn::ConvertTo(di, hn::MulAdd(clamped, hn::Set(d, 255.0f), hn::Set(d, 0.5f))));
 }
 
-#if HWY_TARGET <= HWY_AVX3
-// The 16 pixels of 4x4 block (bx, by) as RGBA8 words, row by row (lanes 4y .. 4y + 3: row y).
-HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
-  const hn::Full512<float> d;
-  const int offset = SwizzledPixelOffset(bx, by);
+// The RGBA8 words of the Lanes(d) pixels at swizzled offset `offset` of the tile's four planes.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> Rgba8Words(D d, const float* HWY_RESTRICT color, size_t offset) {
   const auto r = ToUnorm8(d, hn::Load(d, color + offset));
   const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset));
   const auto b = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset));
   const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset));
-  const auto word = hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
+  return hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
+}
+
+#if HWY_TARGET <= HWY_AVX3
+// The 16 pixels of 4x4 block (bx, by) as RGBA8 words, row by row (lanes 4y .. 4y + 3: row y).
+HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
+  const auto word = Rgba8Words(hn::Full512<float>(), color, static_cast<size_t>(SwizzledPixelOffset(bx, by)));
   const __m512i quad_to_row = _mm512_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15);
   return _mm512_permutexvar_epi32(quad_to_row, word.raw);
 }
@@ -95,14 +99,7 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   for (int by = 0; by < rect.height; by += 4) {
     for (int bx = 0; bx < converted_width; bx += 4) {
       const int offset = SwizzledPixelOffset(bx, by);
-      for (size_t i = 0; i < 16; i += n) {
-        const auto r = ToUnorm8(d, hn::Load(d, color + offset + i));
-        const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset + i));
-        const auto b = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset + i));
-        const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset + i));
-        const auto word = hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
-        hn::Store(word, du, packed + i);
-      }
+      for (size_t i = 0; i < 16; i += n) hn::Store(Rgba8Words(d, color, offset + i), du, packed + i);
       // Quad-major lanes to rows: row y of the block holds lanes of quads (0|1) or (2|3).
       for (int y = 0; y < 4 && by + y < rect.height; ++y) {
         uint8_t* row = rgba + static_cast<size_t>(rect.y0 + by + y) * row_bytes + static_cast<size_t>(rect.x0 + bx) * 4;

@@ -576,7 +576,6 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
       heights.interior.push_back(static_cast<uint32_t>(i));  // in SIMD below
     }
     heights.group[i] = static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4);
-    heights.lod[i] = heights.group_lod[heights.group[i]];
   }
   const float* const corners[3] = {builder.Varyings(c[0]), builder.Varyings(c[1]), builder.Varyings(c[2])};
   InterpolateCorners(corners, kSurfaceVaryingCount, pattern.points.data(), heights.interior.data(),
@@ -595,8 +594,8 @@ DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeight
 
 void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   // Gradients are written for every point when surface normals are on, and never read otherwise.
-  u.resize(count), v.resize(count), lod.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
-  group.resize(count);
+  u.resize(count), v.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
+  group.assign(count, 0);
   interior.clear();
 }
 
@@ -613,18 +612,19 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
   if (surface_normals) {
     heights.sample_u.resize(sets * count), heights.sample_v.resize(sets * count);
     heights.sample_h.resize(sets * count), heights.sample_group.resize(sets * count);
-    heights.texel_u.resize(count), heights.texel_v.resize(count);
+    const int last = static_cast<int>(height_.levels.size()) - 1;
+    for (size_t g = 0; g < heights.group_lod.size(); ++g) {
+      const float lod = heights.group_lod[g];
+      const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
+      heights.group_texel[g] = {1.0f / height_.levels[level].width, 1.0f / height_.levels[level].height};
+    }
     float* nu = heights.sample_u.data();
     float* nv = heights.sample_v.data();
-    const int last = static_cast<int>(height_.levels.size()) - 1;
     for (size_t i = 0; i < count; ++i) {
-      const float lod = heights.lod[i];
-      const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
-      const float du = 1.0f / height_.levels[level].width, dv = 1.0f / height_.levels[level].height;
+      const float du = heights.group_texel[heights.group[i]].x, dv = heights.group_texel[heights.group[i]].y;
       const float u = heights.u[i], v = heights.v[i];
       nu[i] = u, nu[count + i] = u + du, nu[2 * count + i] = u - du, nu[3 * count + i] = u, nu[4 * count + i] = u;
       nv[i] = v, nv[count + i] = v, nv[2 * count + i] = v, nv[3 * count + i] = v + dv, nv[4 * count + i] = v - dv;
-      heights.texel_u[i] = du, heights.texel_v[i] = dv;
     }
     for (size_t set = 0; !one_lod && set < sets; ++set) {
       std::copy(heights.group.begin(), heights.group.end(), heights.sample_group.begin() + set * count);
@@ -632,7 +632,7 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
     su = nu, sv = nv, groups = heights.sample_group.data(), sh = heights.sample_h.data();
   }
   if (one_lod) {  // uniform dicing, the bench: one mip for all
-    HeightsAt(Map(), su, sv, sets * count, heights.lod[0], sh);
+    HeightsAt(Map(), su, sv, sets * count, heights.group_lod[0], sh);
   } else {
     HeightsInGroups(Map(), su, sv, groups, sets * count, heights.group_lod, sh);
   }
@@ -640,8 +640,9 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
   std::copy(sh, sh + count, heights.height.begin());
   heights.slope_u.resize(count), heights.slope_v.resize(count);
   for (size_t i = 0; i < count; ++i) {
-    heights.slope_u[i] = (sh[count + i] - sh[2 * count + i]) / (2.0f * heights.texel_u[i]);
-    heights.slope_v[i] = (sh[3 * count + i] - sh[4 * count + i]) / (2.0f * heights.texel_v[i]);
+    const glm::vec2 texel = heights.group_texel[heights.group[i]];
+    heights.slope_u[i] = (sh[count + i] - sh[2 * count + i]) / (2.0f * texel.x);
+    heights.slope_v[i] = (sh[3 * count + i] - sh[4 * count + i]) / (2.0f * texel.y);
   }
 }
 
@@ -681,13 +682,13 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
+  heights.group_lod.fill(lod);  // one LOD for every point
   for (size_t i = 0; i < count; ++i) {
     const float u = pattern.points[i].barycentric.x, v = pattern.points[i].barycentric.y;
     // bench-spec TES: mix(mix(a0, a1, u), mix(a3, a2, u), v).
     const float weights[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
     ClipVertex& vertex = vertices[i];
     builder.Blend(c, weights, vertex, heights.grad_u[i], heights.grad_v[i]);
-    heights.lod[i] = lod;
     heights.u[i] = vertex.varyings[kVaryingUv], heights.v[i] = vertex.varyings[kVaryingUv + 1];
   }
   DisplaceMicroVertices(true, surface_normals, heights, vertices);

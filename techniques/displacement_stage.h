@@ -102,20 +102,21 @@ class DisplacedSurfaceSource final : public GeometrySource {
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner);
   int EdgeLevel(uint32_t a, uint32_t b) const;
   HeightMap Map() const { return {height_, settings_.convention}; }
-  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD and
-  // LOD group (of a triangle patch diced adaptively: its corners, edge 0, 1, 2, its interior), for
-  // surface normals its uv gradients, and which points are interpolated in SIMD (per thread,
-  // reused from patch to patch).
+  // A patch's micro-vertices between interpolation and displacement: where each is, its LOD group
+  // (the group's LOD in group_lod: for a triangle patch its corners, edge 0, 1, 2 and interior
+  // each take one, a quad patch one for all), for surface normals its uv gradients, and which
+  // points are interpolated in SIMD (per thread, reused from patch to patch).
   struct MicroVertexHeights {
-    std::vector<float> u, v, lod, height;
+    std::vector<float> u, v, height;
     std::vector<uint8_t> group;
     std::array<float, 5> group_lod;
     std::vector<glm::vec3> grad_u, grad_v;
     std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
-    // SampleHeights': the points sampled (with surface normals, their neighbours after them), and
-    // per point the neighbours' distance and the height's slopes along u and v.
-    std::vector<float> sample_u, sample_v, sample_h, texel_u, texel_v, slope_u, slope_v;
+    // SampleHeights': the points sampled (with surface normals, their neighbours after them), one
+    // texel of each group's mip in uv (the neighbours' distance), the height's slopes along u, v.
+    std::vector<float> sample_u, sample_v, sample_h, slope_u, slope_v;
     std::vector<uint8_t> sample_group;
+    std::array<glm::vec2, 5> group_texel;
     void Resize(size_t count);
   };
   static MicroVertexHeights& ThreadHeights();

@@ -12,14 +12,14 @@
 namespace knurl::test {
 namespace {
 
-using Plane = std::vector<float, CacheLineAllocator<float>>;
+using TileBuffer = std::vector<float, CacheLineAllocator<float>>;
 
 TEST_CASE("a tile clear sets every pixel's depth and colour on every target", "[renderer][clear][simd]") {
   const glm::vec4 top(0.1f, 0.2f, 0.3f, 1.0f), bottom(0.9f, 0.5f, 0.0f, 0.25f);
   constexpr int kTileY0 = 64, kFrameHeight = 300;
   ForEachTarget([&] {
     for (const bool gradient : {false, true}) {
-      Plane color(4 * kPixelsPerTile, -7.0f), depth(kPixelsPerTile, -7.0f);
+      TileBuffer color(4 * kPixelsPerTile, -7.0f), depth(kPixelsPerTile, -7.0f);
       ClearTileBuffers(color.data(), depth.data(), top, gradient ? bottom : top, kTileY0, kFrameHeight);
       int wrong = 0;
       for (int y = 0; y < kTileSize; ++y) {
