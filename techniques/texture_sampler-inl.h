@@ -183,7 +183,63 @@ HWY_INLINE Rgba LerpRgba(const Rgba& a, const Rgba& b, VF t) {
   return {Lerp(a.r, b.r, t), Lerp(a.g, b.g, t), Lerp(a.b, b.b, t), Lerp(a.a, b.a, t)};
 }
 
+// Linear RGBA8 is filtered in 16-bit fixed point, two channels per 32-bit lane, as GPUs filter
+// UNORM8: each channel as a byte value with 7 fraction bits (x 128, at most 32640: fits int16),
+// weights with 15 bits, one rounding multiply-high per lerp. Each lerp is off by at most one unit
+// of 1/128 of a byte (half from the weight's rounding, half from the product's), so a trilinear
+// sample is within 3 / (128 * 255) = 9.2e-5 of the float filter (tests check the bound), and it
+// takes about half the instructions of filtering the four channels apart in float.
+struct FixedRgba {
+  VI rb, ga;  // int16 pairs: (r, b) and (g, a), x 128
+};
+
+HWY_INLINE FixedRgba FetchTexelsFixed(const uint32_t* texels, VI index) {
+  const DU du;
+  const DI di;
+  const VU texel = hn::GatherIndex(du, texels, index);
+  const VU mask = hn::Set(du, 0x7F807F80u);  // bits 7..14 and 23..30
+  return {hn::BitCast(di, hn::And(hn::ShiftLeft<7>(texel), mask)), hn::BitCast(di, hn::And(hn::ShiftRight<1>(texel), mask))};
+}
+
+// The weight t in [0, 1) as a Q15 int16 in both halves of each 32-bit lane.
+HWY_INLINE VI FixedWeight(VF t) {
+  const DF df;
+  const DI di;
+  const VI w = hn::Min(hn::NearestInt(hn::Mul(t, hn::Set(df, 32768.0f))), hn::Set(di, 32767));
+  return hn::Or(w, hn::ShiftLeft<16>(w));
+}
+
+HWY_INLINE VI LerpFixed(VI a, VI b, VI w) {
+  const hn::Repartition<int16_t, DI> d16;
+  const auto a16 = hn::BitCast(d16, a);
+  return hn::BitCast(DI(), hn::Add(a16, hn::MulFixedPoint15(hn::Sub(hn::BitCast(d16, b), a16), hn::BitCast(d16, w))));
+}
+
+HWY_INLINE FixedRgba LerpFixedRgba(const FixedRgba& a, const FixedRgba& b, VI w) {
+  return {LerpFixed(a.rb, b.rb, w), LerpFixed(a.ga, b.ga, w)};
+}
+
+HWY_INLINE FixedRgba SampleBilinearFixed(const TextureView& t, VI level, VF u, VF v) {
+  const BilinearFootprint f = Footprint(t, level, u, v, true);
+  const auto fetch = [&](VI index) { return FetchTexelsFixed(t.texels, index); };
+  const VI wx = FixedWeight(f.fx);
+  const FixedRgba top = LerpFixedRgba(fetch(f.i00), fetch(f.i10), wx);
+  const FixedRgba bottom = LerpFixedRgba(fetch(f.i01), fetch(f.i11), wx);
+  return LerpFixedRgba(top, bottom, FixedWeight(f.fy));
+}
+
+HWY_INLINE Rgba FromFixed(const FixedRgba& c) {
+  const DF df;
+  const DI di;
+  const VI low = hn::Set(di, 0xFFFF);
+  const VF inv = hn::Set(df, 1.0f / (128.0f * 255.0f));
+  const auto channel = [&](VI bits) { return hn::Mul(hn::ConvertTo(df, bits), inv); };
+  return {channel(hn::And(c.rb, low)), channel(hn::And(c.ga, low)), channel(hn::ShiftRight<16>(c.rb)),
+          channel(hn::ShiftRight<16>(c.ga))};
+}
+
 HWY_INLINE Rgba SampleBilinear(const TextureView& t, VI level, VF u, VF v) {
+  if (t.color_space == ColorSpace::kLinear) return FromFixed(SampleBilinearFixed(t, level, u, v));
   const BilinearFootprint f = Footprint(t, level, u, v, true);
   const auto fetch = [&](VI index) { return FetchTexelBytes(t.texels, t.color_space, index); };
   const Rgba top = LerpRgba(fetch(f.i00), fetch(f.i10), f.fx);
@@ -213,10 +269,16 @@ HWY_INLINE MipPair SelectMips(const TextureView& t, VF lod) {
 
 HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
   const MipPair m = SelectMips(t, lod);
-  const Rgba near = SampleBilinear(t, m.level0, u, v);
   // Magnification (or the last level) on every lane: the second level has weight 0, and
   // Lerp(a, b, 0) is a exactly, so skipping it changes nothing.
-  if (hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) return near;
+  const bool one_level = hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())));
+  if (t.color_space == ColorSpace::kLinear) {
+    const FixedRgba near = SampleBilinearFixed(t, m.level0, u, v);
+    if (one_level) return FromFixed(near);
+    return FromFixed(LerpFixedRgba(near, SampleBilinearFixed(t, m.level1, u, v), FixedWeight(m.blend)));
+  }
+  const Rgba near = SampleBilinear(t, m.level0, u, v);
+  if (one_level) return near;
   return LerpRgba(near, SampleBilinear(t, m.level1, u, v), m.blend);
 }
 

@@ -527,6 +527,14 @@ SamplePoints RandomSamplePoints(int count, uint32_t seed, int level_count) {
   return p;
 }
 
+// Linear RGBA8 is filtered in fixed point (texture_sampler-inl.h): channels with 7 fraction bits,
+// Q15 weights; each lerp is off by at most one unit of 1/(128 * 255) (half from the weight's
+// rounding, half from the product's), and lerps of lerps add their units: 2 for bilinear, 3 for
+// trilinear, plus the float reference's own rounding.
+constexpr double kFixedUnit = 1.0 / (128.0 * 255.0);
+constexpr double kBilinearBound = 2 * kFixedUnit + 1e-5;
+constexpr double kTrilinearBound = 3 * kFixedUnit + 1e-5;
+
 // Max over samples of the SIMD bilinear and trilinear errors against the reference.
 std::pair<double, double> SamplerErrors(const Texture& texture, const SamplePoints& p) {
   const PackedTexture packed(texture, PackedTexture::Layout::kRgba8);
@@ -558,9 +566,10 @@ TEST_CASE("SIMD bilinear and trilinear equal the scalar reference for every wrap
           texture, RandomSamplePoints(1000, 32, static_cast<int>(texture.levels.size())));
       INFO("max error: bilinear " << bilinear << ", trilinear " << trilinear);
       // Float texel coordinates below 256 in magnitude round the bilinear fraction by at most
-      // 2^-17 = 7.6e-6 (one bit is lost where u w - 0.5 crosses a power of two).
-      CHECK(bilinear <= 1e-5);
-      CHECK(trilinear <= 1e-5);
+      // 2^-17 = 7.6e-6 (one bit is lost where u w - 0.5 crosses a power of two): the 1e-5 in the
+      // bounds.
+      CHECK(bilinear <= kBilinearBound);
+      CHECK(trilinear <= kTrilinearBound);
     }
   });
 }
@@ -599,8 +608,9 @@ TEST_CASE("SIMD anisotropic filtering equals the reference's EXT_texture_filter_
         error = std::max(error, MaxChannelError(simd[i], SampleAnisotropic(texture, uv[i], ddx[i], ddy[i], max_aniso)));
       }
       INFO("max_aniso " << max_aniso << ": max error " << error);
-      // Float LOD (Highway's log2) against double: the blend weight differs by ~1e-6.
-      CHECK(error <= 2e-5);
+      // The average of trilinear samples; float LOD (Highway's log2) against double moves the
+      // blend weight by ~1e-6.
+      CHECK(error <= kTrilinearBound + 1e-5);
     }
   });
 }
