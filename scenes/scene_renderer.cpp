@@ -84,6 +84,12 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
                               ? Packed(object.material.normal,
                                        two_channel ? PackedTexture::Layout::kRg8 : PackedTexture::Layout::kRgba8)
                               : flat_normal_;
+    // Techniques that fetch both maps at one coordinate fetch them as one paired texture.
+    const bool maps_at_one_coordinate = draw->technique != Technique::kTexture && draw->technique != Technique::kBump;
+    if (maps_at_one_coordinate && object.material.albedo && object.material.normal && !two_channel &&
+        !object.material.normal_cube && PackedTexture::CanPair(*object.material.albedo, *object.material.normal)) {
+      draw->params.albedo_normal = Paired(object.material.albedo, object.material.normal);
+    }
     draw->params.height = object.material.height
                               ? Packed(object.material.height, PackedTexture::Layout::kHeightFootprint)
                               : white_;
@@ -110,6 +116,13 @@ const TextureView& SceneRenderer::Packed(const std::shared_ptr<const Texture>& t
                                          PackedTexture::Layout layout) {
   auto& slot = packed_[{texture.get(), static_cast<int>(layout)}];
   if (!slot) slot = std::make_unique<PackedTexture>(*texture, layout);
+  return slot->View();
+}
+
+const TextureView& SceneRenderer::Paired(const std::shared_ptr<const Texture>& first,
+                                         const std::shared_ptr<const Texture>& second) {
+  auto& slot = paired_[{first.get(), second.get()}];
+  if (!slot) slot = std::make_unique<PackedTexture>(*first, *second);
   return slot->View();
 }
 

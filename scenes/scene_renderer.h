@@ -52,6 +52,7 @@ class SceneRenderer {
  private:
   struct ObjectDraw;
   const TextureView& Packed(const std::shared_ptr<const Texture>& texture, PackedTexture::Layout layout);
+  const TextureView& Paired(const std::shared_ptr<const Texture>& first, const std::shared_ptr<const Texture>& second);
   const MaxMipView& MaxMip(const Texture& height, const SurfaceParams& params);
   // `dice_scale` multiplies the dicing rate (coarser shadow-map geometry). `shadow_pass`: depth only
   // and no back-face culling, so no shading normals and no skipping of back-facing patches.
@@ -63,6 +64,7 @@ class SceneRenderer {
   RenderSettings settings_;
   int width_, height_;
   std::map<std::pair<const Texture*, int>, std::unique_ptr<PackedTexture>> packed_;
+  std::map<std::pair<const Texture*, const Texture*>, std::unique_ptr<PackedTexture>> paired_;
   std::map<const CubeMap*, std::unique_ptr<PackedCubeMap>> packed_cubes_;
   // relief-exact's chains, per height texture x depth convention x surface.
   std::map<std::tuple<const Texture*, bool, ExactSurface>, std::unique_ptr<MaxMipChain>> max_mips_;

@@ -692,7 +692,21 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
     heights.u[i] = vertex.varyings[kVaryingUv], heights.v[i] = vertex.varyings[kVaryingUv + 1];
   }
   DisplaceMicroVertices(true, surface_normals, heights, vertices);
-  triangles = pattern.triangles;
+  // The pattern's rows run from v = 0 to v = 1. Rows nearer the eye go first, so early depth
+  // rejects what they hide instead of shading it and then shading over it (a quad patch at a
+  // grazing view overdraws by rows); the triangles themselves are the same.
+  const auto clip_w = [&](uint32_t i) {
+    const glm::vec3& q = vertices_.positions[i];
+    const glm::mat4& m = view_projection_;
+    return m[0][3] * q.x + m[1][3] * q.y + m[2][3] * q.z + m[3][3];
+  };
+  if (clip_w(c[2]) + clip_w(c[3]) < clip_w(c[0]) + clip_w(c[1])) {
+    triangles.resize(pattern.triangles.size());
+    const size_t n = pattern.triangles.size();
+    for (size_t t = 0; t < n; t += 3) std::copy_n(pattern.triangles.data() + t, 3, triangles.data() + (n - 3 - t));
+  } else {
+    triangles = pattern.triangles;
+  }
 }
 
 }  // namespace knurl

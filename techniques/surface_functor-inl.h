@@ -195,19 +195,26 @@ struct SurfaceFunctor {
       }
     }
 
+    // Textures at the shifted coordinate use the unperturbed derivatives (textureGrad).
     ShadingNormal n;
+    Rgba albedo;
     if constexpr (kTechnique == Technique::kBump) {
       n.tangent = BumpNormal(s.uv);
       n.world = FromTangent(s.frame, n.tangent);
+      albedo = Albedo(f.u, f.v, s.uv);
     } else if constexpr (kTechnique == Technique::kDisplacement) {
       // Micro-triangles carry the displaced surface's normal (displacement_stage.h): no map.
       n.world = s.frame.n;
       n.tangent = Vec3{hn::Zero(df), hn::Zero(df), hn::Set(df, 1.0f)};
+      albedo = Albedo(f.u, f.v, s.uv);
+    } else if (p.albedo_normal.level_count > 0 && p.max_anisotropy <= 1 && !p.normal_cube) {
+      const RgbaPair maps = SampleTrilinearPair(p.albedo_normal, f.u, f.v, LodOf(p.albedo_normal, s.uv));
+      n = InBothFrames(s.frame, DecodeNormal(p, maps.second));
+      albedo = WithAlbedoFactor(maps.first);
     } else {
       n = MappedNormal(s.frame, s.uv, s.position, f.u, f.v);
+      albedo = Albedo(f.u, f.v, s.uv);
     }
-    // Textures at the shifted coordinate use the unperturbed derivatives (textureGrad).
-    const Rgba albedo = Albedo(f.u, f.v, s.uv);
     const Rgba c = p.lighting_space == LightingSpace::kTangentPerVertex
                        ? BlinnPhong(p.light, albedo, n.tangent, s.light_t, s.view_t, shadow)
                        : BlinnPhong(p.light, albedo, n.world, s.light_sample.l, s.view, shadow);
@@ -218,8 +225,10 @@ struct SurfaceFunctor {
 
   // The albedo texel times glTF's baseColorFactor.
   HWY_INLINE Rgba Albedo(VF u, VF v, const UvFootprint& uv) const {
+    return WithAlbedoFactor(SampleSurfaceTexture(p.albedo, u, v, uv, p.max_anisotropy));
+  }
+  HWY_INLINE Rgba WithAlbedoFactor(Rgba a) const {
     const DF df;
-    Rgba a = SampleSurfaceTexture(p.albedo, u, v, uv, p.max_anisotropy);
     if (p.albedo_factor != glm::vec4(1.0f)) {
       a.r = hn::Mul(a.r, hn::Set(df, p.albedo_factor.r)), a.g = hn::Mul(a.g, hn::Set(df, p.albedo_factor.g));
       a.b = hn::Mul(a.b, hn::Set(df, p.albedo_factor.b)), a.a = hn::Mul(a.a, hn::Set(df, p.albedo_factor.a));
@@ -243,9 +252,14 @@ struct SurfaceFunctor {
       n.tangent = ToTangent(frame, n.world);
       return n;
     }
-    const Vec3 decoded = p.normal.format == TexelFormat::kRg8
-                             ? DecodeNormalRg(p, SampleRgTrilinear(p.normal, u, v, LodOf(p.normal, uv)))
-                             : DecodeNormal(p, SampleSurfaceTexture(p.normal, u, v, uv, p.max_anisotropy));
+    return InBothFrames(frame, p.normal.format == TexelFormat::kRg8
+                                   ? DecodeNormalRg(p, SampleRgTrilinear(p.normal, u, v, LodOf(p.normal, uv)))
+                                   : DecodeNormal(p, SampleSurfaceTexture(p.normal, u, v, uv, p.max_anisotropy)));
+  }
+
+  // A decoded map normal, in the map's space, in both frames.
+  HWY_INLINE ShadingNormal InBothFrames(const TangentFrame& frame, const Vec3& decoded) const {
+    ShadingNormal n;
     if (p.normal_space == NormalSpace::kTangent) {
       n.tangent = decoded;
       n.world = FromTangent(frame, decoded);

@@ -60,6 +60,10 @@ struct Lighting {
 struct SurfaceParams {
   TextureView albedo;
   TextureView normal;          // tangent-, object- or world-space normal map; RG8: two-channel tangent space
+  // The albedo and normal maps paired texel by texel (PackedTexture's two-texture layout) where
+  // both are linear RGBA8 of one size: fetched together at the shading coordinate. level_count 0:
+  // not paired.
+  TextureView albedo_normal;
   TextureView height;          // kHeightFootprint layout
   glm::vec3 eye{0.0f};         // world-space camera position
   Lighting light;

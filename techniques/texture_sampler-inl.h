@@ -193,12 +193,15 @@ struct FixedRgba {
   VI rb, ga;  // int16 pairs: (r, b) and (g, a), x 128
 };
 
-HWY_INLINE FixedRgba FetchTexelsFixed(const uint32_t* texels, VI index) {
+HWY_INLINE FixedRgba FixedFromTexels(VU texel) {
   const DU du;
   const DI di;
-  const VU texel = hn::GatherIndex(du, texels, index);
   const VU mask = hn::Set(du, 0x7F807F80u);  // bits 7..14 and 23..30
   return {hn::BitCast(di, hn::And(hn::ShiftLeft<7>(texel), mask)), hn::BitCast(di, hn::And(hn::ShiftRight<1>(texel), mask))};
+}
+
+HWY_INLINE FixedRgba FetchTexelsFixed(const uint32_t* texels, VI index) {
+  return FixedFromTexels(hn::GatherIndex(DU(), texels, index));
 }
 
 // The weight t in [0, 1) as a Q15 int16 in both halves of each 32-bit lane.
@@ -236,6 +239,38 @@ HWY_INLINE Rgba FromFixed(const FixedRgba& c) {
   const auto channel = [&](VI bits) { return hn::Mul(hn::ConvertTo(df, bits), inv); };
   return {channel(hn::And(c.rb, low)), channel(hn::And(c.ga, low)), channel(hn::ShiftRight<16>(c.rb)),
           channel(hn::ShiftRight<16>(c.ga))};
+}
+
+// Both texels of a paired texture (PackedTexture's two-texture layout) at `index`: one 64-bit
+// element per lane, so two gathers of half the lanes fetch what two full-width 32-bit gathers
+// would (a gather costs per element), then the even and odd words are split apart.
+struct FixedRgbaPair {
+  FixedRgba first, second;
+};
+
+HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
+  const DI di;
+  const DU du;
+  const hn::Half<DI> dh;
+  const hn::RepartitionToWide<DU> du64;
+  const hn::RebindToSigned<decltype(du64)> di64;
+  const uint64_t* base = reinterpret_cast<const uint64_t*>(pairs);
+  const VU lower = hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index))));
+  const VU upper = hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index))));
+  return {FixedFromTexels(hn::ConcatEven(du, upper, lower)), FixedFromTexels(hn::ConcatOdd(du, upper, lower))};
+}
+
+HWY_INLINE FixedRgbaPair LerpFixedPair(const FixedRgbaPair& a, const FixedRgbaPair& b, VI w) {
+  return {LerpFixedRgba(a.first, b.first, w), LerpFixedRgba(a.second, b.second, w)};
+}
+
+HWY_INLINE FixedRgbaPair SampleBilinearPairFixed(const TextureView& t, VI level, VF u, VF v) {
+  const BilinearFootprint f = Footprint(t, level, u, v, true);
+  const auto fetch = [&](VI index) { return FetchPairsFixed(t.texels, index); };
+  const VI wx = FixedWeight(f.fx);
+  const FixedRgbaPair top = LerpFixedPair(fetch(f.i00), fetch(f.i10), wx);
+  const FixedRgbaPair bottom = LerpFixedPair(fetch(f.i01), fetch(f.i11), wx);
+  return LerpFixedPair(top, bottom, FixedWeight(f.fy));
 }
 
 HWY_INLINE Rgba SampleBilinear(const TextureView& t, VI level, VF u, VF v) {
@@ -280,6 +315,22 @@ HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
   const Rgba near = SampleBilinear(t, m.level0, u, v);
   if (one_level) return near;
   return LerpRgba(near, SampleBilinear(t, m.level1, u, v), m.blend);
+}
+
+// SampleTrilinear of both textures of a paired view (PackedTexture's two-texture constructor) at
+// the same coordinate: the same footprint, weights and fixed-point filter as SampleTrilinear on
+// each, so the results are identical to two SampleTrilinear calls, with half the gather elements.
+struct RgbaPair {
+  Rgba first, second;
+};
+
+HWY_INLINE RgbaPair SampleTrilinearPair(const TextureView& t, VF u, VF v, VF lod) {
+  const MipPair m = SelectMips(t, lod);
+  FixedRgbaPair c = SampleBilinearPairFixed(t, m.level0, u, v);
+  if (!hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) {  // as in SampleTrilinear
+    c = LerpFixedPair(c, SampleBilinearPairFixed(t, m.level1, u, v), FixedWeight(m.blend));
+  }
+  return {FromFixed(c.first), FromFixed(c.second)};
 }
 
 // EXT_texture_filter_anisotropic as texture_sampler_reference.h's SampleAnisotropic states it:

@@ -92,4 +92,39 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
   }
 }
 
+bool PackedTexture::CanPair(const Texture& first, const Texture& second) {
+  if (first.levels.size() != second.levels.size() || first.wrap != second.wrap) return false;
+  if (first.color_space != ColorSpace::kLinear || second.color_space != ColorSpace::kLinear) return false;
+  if (first.format != TexelFormat::kRgba8 || second.format != TexelFormat::kRgba8) return false;
+  for (size_t k = 0; k < first.levels.size(); ++k) {
+    if (first.levels[k].width != second.levels[k].width || first.levels[k].height != second.levels[k].height) {
+      return false;
+    }
+  }
+  return true;
+}
+
+PackedTexture::PackedTexture(const Texture& first, const Texture& second)
+    : PackedTexture(first, Layout::kRgba8) {
+  if (!CanPair(first, second)) {
+    throw std::invalid_argument("textures '" + first.name + "' and '" + second.name +
+                                "' cannot be paired: they differ in size, levels, wrap, format or colour space");
+  }
+  // Levels are laid out alike: the single layout's offsets index pairs.
+  size_t total = 0;
+  for (const TextureLevel& level : first.levels) total += static_cast<size_t>(level.width) * level.height;
+  const size_t words = 2 * (total + kSpareTexels);
+  hwy::AlignedFreeUniquePtr<uint32_t[]> pairs = hwy::AllocateAligned<uint32_t>(words);
+  std::memset(pairs.get(), 0, words * sizeof(uint32_t));
+  for (int k = 0; k < view_.level_count; ++k) {
+    const TextureLevel& a = first.levels[k];
+    const TextureLevel& b = second.levels[k];
+    uint32_t* dst = pairs.get() + 2 * static_cast<size_t>(view_.level_offset[k]);
+    for (size_t i = 0; i < static_cast<size_t>(a.width) * a.height; ++i) dst[2 * i] = a.Rgba(i), dst[2 * i + 1] = b.Rgba(i);
+  }
+  storage_ = std::move(pairs);
+  allocated_bytes_ = words * sizeof(uint32_t);
+  view_.texels = storage_.get();
+}
+
 }  // namespace knurl

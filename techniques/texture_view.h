@@ -42,6 +42,12 @@ class PackedTexture {
   };
   PackedTexture() = default;
   PackedTexture(const Texture& texture, Layout layout);
+  // Two linear RGBA8 textures of the same size, levels and wrap (a material's albedo and normal
+  // maps, fetched at the same coordinate): texel i of `first` at word 2i of the view's `texels`,
+  // of `second` at 2i + 1, so one 64-bit gather element fetches both (SampleTrilinearPair; no
+  // other sampler reads this layout). Throws if the two do not match.
+  PackedTexture(const Texture& first, const Texture& second);
+  static bool CanPair(const Texture& first, const Texture& second);
   const TextureView& View() const { return view_; }
   bool Empty() const { return view_.level_count == 0; }
   // The size of the buffer the view points into: texels of every level plus the gather padding.

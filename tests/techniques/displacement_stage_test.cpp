@@ -315,4 +315,48 @@ TEST_CASE("a shared edge diced from its two triangles gives bit-identical displa
   CHECK(cases == 6 * 2 * 9);
 }
 
+TEST_CASE("a quad patch's micro-triangles come nearest row first, the same triangles either way",
+          "[displacement]") {
+  // bench-spec's wall: one quad patch p0..p3 at level 8, v = 0 along y = -1, v = 1 along y = +1.
+  // Seen from above (bench-wall's camera) the v = 1 edge is nearer; seen from below, v = 0.
+  const Mesh wall = bench_spec::MakeWallMesh();
+  const SurfaceVertices vertices = BuildSurfaceVertices(wall, glm::mat4(1.0f));
+  const std::vector<uint32_t> quad = {0, 1, 2, 3};
+  const Texture flat = SolidHeight(0);
+  DisplacementSettings settings;
+  settings.uniform = true;
+  settings.uniform_level = 8;
+  PatchTessellation pattern;
+  TessellateQuad(8, pattern);
+  // A triangle as its cyclic rotation starting at its smallest index: winding kept, start ignored.
+  const auto canonical = [](const uint32_t* t) {
+    std::array<uint32_t, 3> c = {t[0], t[1], t[2]};
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    return c;
+  };
+  const auto sorted_triangles = [&](const std::vector<uint32_t>& indices) {
+    std::vector<std::array<uint32_t, 3>> out;
+    for (size_t t = 0; t < indices.size(); t += 3) out.push_back(canonical(indices.data() + t));
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  for (const float eye_y : {1.5f, -1.5f}) {
+    INFO("eye at y = " << eye_y);
+    const glm::mat4 camera = glm::perspective(glm::radians(60.0f), 1.0f, 0.05f, 20.0f) *
+                             glm::lookAt(glm::vec3(0.0f, eye_y, 0.8f), glm::vec3(0.0f), glm::vec3(0, 0, 1));
+    DisplacedSurfaceSource source(vertices, {}, quad, flat, settings, camera, kSize, kSize);
+    source.Prepare();
+    std::vector<ClipVertex> micro;
+    std::vector<uint32_t> triangles;
+    source.DicePatch(0, micro, triangles);
+    REQUIRE(triangles.size() == pattern.triangles.size());
+    CHECK(sorted_triangles(triangles) == sorted_triangles(pattern.triangles));
+    // Mean clip w (distance along the view axis) of the first and the last micro-triangle.
+    const auto depth_of = [&](size_t t) {
+      return (micro[triangles[t]].clip.w + micro[triangles[t + 1]].clip.w + micro[triangles[t + 2]].clip.w) / 3.0f;
+    };
+    CHECK(depth_of(0) < depth_of(triangles.size() - 3));
+  }
+}
+
 }  // namespace knurl::test

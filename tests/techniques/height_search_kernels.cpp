@@ -148,6 +148,21 @@ std::vector<glm::vec4> Trilinear(const TextureView& texture, const std::vector<g
   return out;
 }
 
+std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView& paired, const std::vector<glm::vec2>& uv,
+                                                           const std::vector<float>& lods) {
+  const DF df;
+  std::vector<glm::vec4> first(uv.size()), second(uv.size());
+  for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
+    const VF lod = LoadLanes(lods, i, [](float x) { return x; });
+    const kn::RgbaPair c = kn::SampleTrilinearPair(paired, LoadU(uv, i), LoadV(uv, i), lod);
+    StoreRgba(c.first, i, first);
+    StoreRgba(c.second, i, second);
+  }
+  std::vector<std::pair<glm::vec4, glm::vec4>> out;
+  for (size_t i = 0; i < uv.size(); ++i) out.emplace_back(first[i], second[i]);
+  return out;
+}
+
 std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<int>& levels,
                                   const std::vector<glm::vec2>& uv) {
   const DF df;
@@ -217,6 +232,10 @@ std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::ve
   return {};
 }
 std::vector<float> QuadLod(const TextureView&, const std::vector<glm::vec2>&, const TextureView&) { return {}; }
+std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView&, const std::vector<glm::vec2>&,
+                                                           const std::vector<float>&) {
+  return {};
+}
 #endif  // HWY_TARGET != HWY_SCALAR
 
 }  // namespace HWY_NAMESPACE
@@ -247,6 +266,7 @@ HWY_EXPORT(Offset);
 HWY_EXPORT(HardShadow);
 HWY_EXPORT(Bilinear);
 HWY_EXPORT(Trilinear);
+HWY_EXPORT(TrilinearPair);
 HWY_EXPORT(HeightBilinear);
 HWY_EXPORT(QuadLod);
 HWY_EXPORT(Anisotropic);
@@ -272,6 +292,11 @@ std::vector<glm::vec4> RunSampleTrilinear(const TextureView& texture,
                                           const std::vector<glm::vec2>& uv,
                                           const std::vector<float>& lods) {
   return HWY_DYNAMIC_DISPATCH(Trilinear)(texture, uv, lods);
+}
+std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const TextureView& paired,
+                                                                    const std::vector<glm::vec2>& uv,
+                                                                    const std::vector<float>& lods) {
+  return HWY_DYNAMIC_DISPATCH(TrilinearPair)(paired, uv, lods);
 }
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,

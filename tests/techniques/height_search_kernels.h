@@ -6,6 +6,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <utility>
 #include <vector>
 
 #include "techniques/texture_view.h"
@@ -69,6 +70,10 @@ std::vector<glm::vec4> RunSampleBilinear(const TextureView& texture, const std::
 std::vector<glm::vec4> RunSampleTrilinear(const TextureView& texture,
                                           const std::vector<glm::vec2>& uv,
                                           const std::vector<float>& lods);
+// SampleTrilinearPair of a paired view at uv[i] with LOD lods[i]: (first, second).
+std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const TextureView& paired,
+                                                                    const std::vector<glm::vec2>& uv,
+                                                                    const std::vector<float>& lods);
 
 // SampleHeightBilinear (a PackedTexture of Layout::kHeightFootprint) at uv[i] on levels[i].
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,

@@ -574,6 +574,41 @@ TEST_CASE("SIMD bilinear and trilinear equal the scalar reference for every wrap
   });
 }
 
+TEST_CASE("a paired texture samples both textures exactly as SampleTrilinear samples each",
+          "[height_search][sampler]") {
+  ForEachTarget([&] {
+    for (const WrapMode wrap : {WrapMode::kRepeat, WrapMode::kClamp, WrapMode::kMirror}) {
+      INFO("wrap " << WrapName(wrap));
+      const Texture first = RandomTexture(51, wrap, ColorSpace::kLinear);
+      const Texture second = RandomTexture(52, wrap, ColorSpace::kLinear);
+      const PackedTexture paired(first, second);
+      const PackedTexture alone_first(first, PackedTexture::Layout::kRgba8);
+      const PackedTexture alone_second(second, PackedTexture::Layout::kRgba8);
+      const SamplePoints p = RandomSamplePoints(1000, 53, static_cast<int>(first.levels.size()));
+      const auto both = RunSampleTrilinearPair(paired.View(), p.uv, p.lods);
+      const std::vector<glm::vec4> a = RunSampleTrilinear(alone_first.View(), p.uv, p.lods);
+      const std::vector<glm::vec4> b = RunSampleTrilinear(alone_second.View(), p.uv, p.lods);
+      REQUIRE(both.size() == p.uv.size());
+      size_t differing = 0;
+      for (size_t i = 0; i < p.uv.size(); ++i) differing += both[i].first != a[i] || both[i].second != b[i];
+      CHECK(differing == 0);
+      // The two textures differ, so a sampler that swapped or mixed them would fail above.
+      CHECK(a != b);
+    }
+  });
+}
+
+TEST_CASE("only linear RGBA8 textures of one size, level chain and wrap pair", "[sampler]") {
+  const Texture base = RandomTexture(61, WrapMode::kRepeat, ColorSpace::kLinear);
+  CHECK(PackedTexture::CanPair(base, RandomTexture(62, WrapMode::kRepeat, ColorSpace::kLinear)));
+  CHECK_FALSE(PackedTexture::CanPair(base, RandomTexture(62, WrapMode::kClamp, ColorSpace::kLinear)));
+  CHECK_FALSE(PackedTexture::CanPair(base, RandomTexture(62, WrapMode::kRepeat, ColorSpace::kSrgb)));
+  Texture smaller = MakeMipmappedTexture(Level(32, 32, std::vector<uint32_t>(32 * 32, 0xFF00FF00u)), 4,
+                                         ColorSpace::kLinear, WrapMode::kRepeat, "smaller");
+  CHECK_FALSE(PackedTexture::CanPair(base, smaller));
+  CHECK_THROWS_WITH(PackedTexture(base, smaller), Catch::Matchers::Contains("cannot be paired"));
+}
+
 TEST_CASE("SIMD anisotropic filtering equals the reference's EXT_texture_filter_anisotropic",
           "[height_search][sampler]") {
   // Footprints from isotropic to 40:1, in every direction, from 0.1 to 64 level-0 texels, plus a
