@@ -16,7 +16,10 @@
 // interleaves the traversals of two): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
-// and the tile raster collects up to G batches (full or packed), shades them, then writes them.
+// and the tile raster collects up to G batches (full or packed), shades them, then writes them;
+// with `static constexpr bool kGroupPackedBatches = false;` only full batches of triangles larger
+// than a 16x16 box are grouped, and the others are shaded as they come (grouping small triangles'
+// batches costs more in copies and pixel checks than the overlapped fetches save).
 // A pending packed batch or group takes a new batch only if they share no pixel (batches of one
 // triangle never do); otherwise it is shaded and written first, before the new batch's early
 // depth test reads the depth buffer. Either way the frame is the one batches shaded in order would
@@ -99,6 +102,16 @@ constexpr size_t GroupBatchesOf() {
     return Functor::kGroupBatches;
   } else {
     return 1;
+  }
+}
+
+// Whether a grouping functor's packed batches join groups too (the default) or are shaded at once.
+template <class Functor>
+constexpr bool GroupsPackedBatches() {
+  if constexpr (requires { Functor::kGroupPackedBatches; }) {
+    return Functor::kGroupPackedBatches;
+  } else {
+    return true;
   }
 }
 
@@ -203,7 +216,9 @@ class BatchShader {
 
   // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
   // quads are packed).
-  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count) {
+  // `large_triangle`: the batch's triangle spans more than a 16x16 box (see kGroupPackedBatches).
+  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count,
+                         bool large_triangle) {
     const uint32_t lanes = LaneBits(in.active);
     const uint32_t quads = QuadsOf(lanes);
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
@@ -213,7 +228,7 @@ class BatchShader {
       whole.lanes = lanes;
       whole.quads = 0;
       whole.quad_offset[0] = pixel_offset;
-      Shade(in, whole);
+      Shade(in, whole, large_triangle || GroupsPackedBatches<Functor>());
     } else {
       Pack(in, old_depth, pixel_offset, lanes, quads, varying_count);
     }
@@ -281,8 +296,10 @@ class BatchShader {
     return false;
   }
 
-  HWY_INLINE void Shade(const Fragments& in, const Pending& where) {
-    if constexpr (kGroup == 1) {
+  // `groupable` false: shaded at once, which never shares a pixel with the pending group (the batch,
+  // or each quad of a packed one, passed BeforeDepthTest against the group when submitted).
+  HWY_INLINE void Shade(const Fragments& in, const Pending& where, bool groupable) {
+    if (kGroup == 1 || !groupable) {
       FragmentOutput out;
       out.keep = in.active;
       functor_(in, out);
@@ -359,7 +376,7 @@ class BatchShader {
 
   HWY_INLINE void ShadePacked() {
     if (kQuads == 1 || packed_.quads == 0) return;
-    Shade(packed_in_, packed_);
+    Shade(packed_in_, packed_, GroupsPackedBatches<Functor>());
     packed_.quads = 0;
   }
 
@@ -384,6 +401,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
   const int px = job.tile_x0 + block_x * 4;
   const int py = job.tile_y0 + block_y * 4;
   const size_t block_offset = static_cast<size_t>(block_y * kQuadBlocksPerTileSide + block_x) * 16;
+  const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
   for (size_t batch = 0; batch < 16 / n; ++batch) {
     MF cover = BatchCoverage(t, be, batch);
     const VF lane_x = hn::ConvertTo(df, hn::Load(di, kBlockLaneX + batch * n));
@@ -419,7 +437,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.active = active;
     in.planes = t.VaryingPlanes();
 
-    shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count);
+    shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count, large_triangle);
   }
 }
 

@@ -51,17 +51,7 @@ struct SurfaceFunctor {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
       const UvFootprint uv = UvWithDerivatives(in, p.albedo);
-      const Vec3 position = VaryingVec3(in, kVaryingPosition);
-      const LightSample light_sample = SampleLight(p.light, position);
-      const Vec3& light = light_sample.l;
-      const Rgba albedo = Albedo(uv.u, uv.v, uv);
-      const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
-      VF n_dot_l = hn::Mul(hn::Max(Dot(n, light), hn::Zero(df)), light_sample.falloff);
-      if (p.shadow_map.depth) n_dot_l = hn::Mul(n_dot_l, ShadowMapVisibility(p.shadow_map, position, Dot(n, light)));
-      const VF lit = p.light.diffuse_only_no_ambient ? n_dot_l : hn::Add(n_dot_l, hn::Set(df, p.light.ambient));
-      out.r = hn::Mul(albedo.r, lit), out.g = hn::Mul(albedo.g, lit), out.b = hn::Mul(albedo.b, lit);
-      out.a = hn::Set(df, 1.0f);
-      out.nx = n.x, out.ny = n.y, out.nz = n.z, out.u = uv.u, out.v = uv.v;
+      ShadeTextured(in, uv, Albedo(uv.u, uv.v, uv), out);
       return;
     } else {
       const Setting s = Look(in);
@@ -98,15 +88,50 @@ struct SurfaceFunctor {
     }
   }
 
-  // relief-exact shades its batches in groups: their traversals step in turn, so one's cell fetch
-  // is waited for while the others compute (height_field_traversal-inl.h, ExactViewHits).
-  static constexpr size_t kGroupBatches = kExact ? kExactGroup : 1;
+  // `texture`: the albedo times the geometric normal's diffuse term.
+  HWY_INLINE void ShadeTextured(const Fragments& in, const UvFootprint& uv, const Rgba& albedo, FragmentOutput& out) const {
+    const DF df;
+    const Vec3 position = VaryingVec3(in, kVaryingPosition);
+    const LightSample light_sample = SampleLight(p.light, position);
+    const Vec3& light = light_sample.l;
+    const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
+    VF n_dot_l = hn::Mul(hn::Max(Dot(n, light), hn::Zero(df)), light_sample.falloff);
+    if (p.shadow_map.depth) n_dot_l = hn::Mul(n_dot_l, ShadowMapVisibility(p.shadow_map, position, Dot(n, light)));
+    const VF lit = p.light.diffuse_only_no_ambient ? n_dot_l : hn::Add(n_dot_l, hn::Set(df, p.light.ambient));
+    out.r = hn::Mul(albedo.r, lit), out.g = hn::Mul(albedo.g, lit), out.b = hn::Mul(albedo.b, lit);
+    out.a = hn::Set(df, 1.0f);
+    out.nx = n.x, out.ny = n.y, out.nz = n.z, out.u = uv.u, out.v = uv.v;
+  }
+
+  // Batches are shaded in groups where one batch alone waits on its own fetches: relief-exact's
+  // traversals step in turn, so one's cell fetch is waited for while the others compute
+  // (height_field_traversal-inl.h, ExactViewHits); `texture`'s batches sample back to back, so the
+  // second's footprint and gathers issue while the first's are in flight (a batch's chain from
+  // coordinates through LOD, footprint and gathers to the blend is long, and the shading around
+  // one sample fills the core's reordering window before the next batch's sample).
+  // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two. Grouping the
+  // batches of small triangles (bench-sphere) cost more than it gained there, so only relief-exact
+  // groups those (tile_raster-inl.h, kGroupPackedBatches).
+  static constexpr size_t kGroupBatches = kExact ? kExactGroup : kTechnique == Technique::kTexture ? 4 : 1;
+  static constexpr bool kGroupPackedBatches = kExact;
 
   void ShadeGroup(FragmentBatch* batches, size_t count) const {
     if (count == 1) {
       (*this)(batches[0].in, batches[0].out);
       return;
     }
+    if constexpr (kTechnique == Technique::kTexture) {
+      UvFootprint uv[kGroupBatches];
+      Rgba albedo[kGroupBatches];
+      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives(batches[i].in, p.albedo);
+      for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
+      for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i].in, uv[i], albedo[i], batches[i].out);
+    } else {
+      ShadeExactGroup(batches, count);
+    }
+  }
+
+  void ShadeExactGroup(FragmentBatch* batches, size_t count) const {
     const ExactSearchSettings exact = ExactSettings();
     Setting settings[kExactGroup];
     ExactViewRay rays[kExactGroup];

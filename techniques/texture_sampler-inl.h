@@ -222,13 +222,19 @@ HWY_INLINE FixedRgba LerpFixedRgba(const FixedRgba& a, const FixedRgba& b, VI w)
   return {LerpFixed(a.rb, b.rb, w), LerpFixed(a.ga, b.ga, w)};
 }
 
-HWY_INLINE FixedRgba SampleBilinearFixed(const TextureView& t, VI level, VF u, VF v) {
+// The bilinear footprint's four fetches (`fetch(index)`: a FixedRgba, or a FixedRgbaPair of a
+// paired texture) blended by its fixed-point weights.
+template <class Fetch>
+HWY_INLINE auto BilinearFixed(const TextureView& t, VI level, VF u, VF v, const Fetch& fetch) {
   const BilinearFootprint f = Footprint(t, level, u, v, true);
-  const auto fetch = [&](VI index) { return FetchTexelsFixed(t.texels, index); };
   const VI wx = FixedWeight(f.fx);
-  const FixedRgba top = LerpFixedRgba(fetch(f.i00), fetch(f.i10), wx);
-  const FixedRgba bottom = LerpFixedRgba(fetch(f.i01), fetch(f.i11), wx);
+  const auto top = LerpFixedRgba(fetch(f.i00), fetch(f.i10), wx);
+  const auto bottom = LerpFixedRgba(fetch(f.i01), fetch(f.i11), wx);
   return LerpFixedRgba(top, bottom, FixedWeight(f.fy));
+}
+
+HWY_INLINE FixedRgba SampleBilinearFixed(const TextureView& t, VI level, VF u, VF v) {
+  return BilinearFixed(t, level, u, v, [&](VI index) { return FetchTexelsFixed(t.texels, index); });
 }
 
 HWY_INLINE Rgba FromFixed(const FixedRgba& c) {
@@ -260,17 +266,12 @@ HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
   return {FixedFromTexels(hn::ConcatEven(du, upper, lower)), FixedFromTexels(hn::ConcatOdd(du, upper, lower))};
 }
 
-HWY_INLINE FixedRgbaPair LerpFixedPair(const FixedRgbaPair& a, const FixedRgbaPair& b, VI w) {
+HWY_INLINE FixedRgbaPair LerpFixedRgba(const FixedRgbaPair& a, const FixedRgbaPair& b, VI w) {
   return {LerpFixedRgba(a.first, b.first, w), LerpFixedRgba(a.second, b.second, w)};
 }
 
 HWY_INLINE FixedRgbaPair SampleBilinearPairFixed(const TextureView& t, VI level, VF u, VF v) {
-  const BilinearFootprint f = Footprint(t, level, u, v, true);
-  const auto fetch = [&](VI index) { return FetchPairsFixed(t.texels, index); };
-  const VI wx = FixedWeight(f.fx);
-  const FixedRgbaPair top = LerpFixedPair(fetch(f.i00), fetch(f.i10), wx);
-  const FixedRgbaPair bottom = LerpFixedPair(fetch(f.i01), fetch(f.i11), wx);
-  return LerpFixedPair(top, bottom, FixedWeight(f.fy));
+  return BilinearFixed(t, level, u, v, [&](VI index) { return FetchPairsFixed(t.texels, index); });
 }
 
 HWY_INLINE Rgba SampleBilinear(const TextureView& t, VI level, VF u, VF v) {
@@ -328,7 +329,7 @@ HWY_INLINE RgbaPair SampleTrilinearPair(const TextureView& t, VF u, VF v, VF lod
   const MipPair m = SelectMips(t, lod);
   FixedRgbaPair c = SampleBilinearPairFixed(t, m.level0, u, v);
   if (!hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) {  // as in SampleTrilinear
-    c = LerpFixedPair(c, SampleBilinearPairFixed(t, m.level1, u, v), FixedWeight(m.blend));
+    c = LerpFixedRgba(c, SampleBilinearPairFixed(t, m.level1, u, v), FixedWeight(m.blend));
   }
   return {FromFixed(c.first), FromFixed(c.second)};
 }
