@@ -255,7 +255,6 @@ struct FixedRgbaPair {
 };
 
 HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
-  const DI di;
   const DU du;
   const hn::Half<DI> dh;
   const hn::RepartitionToWide<DU> du64;
