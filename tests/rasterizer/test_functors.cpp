@@ -71,6 +71,13 @@ struct GroupedVaryings : Varyings {
   }
 };
 
+// The same, grouping only the full batches of triangles beyond a 16x16 box (kGroupPackedBatches
+// false, as `texture` does); the others are shaded as they come, beside a pending group.
+struct LargeGroupedVaryings : GroupedVaryings {
+  static constexpr bool kGroupPackedBatches = false;
+  explicit LargeGroupedVaryings(const void* p) : GroupedVaryings(p) {}
+};
+
 struct Derivatives {
   static constexpr bool kWritesDepth = false;
   explicit Derivatives(const void*) {}
@@ -89,12 +96,14 @@ TileShadeFn GetConstantColor() { return &RasterizeTile<ConstantColor>; }
 TileShadeFn GetCountWrites() { return &RasterizeTile<CountWrites>; }
 TileShadeFn GetVaryings() { return &RasterizeTile<Varyings>; }
 TileShadeFn GetGroupedVaryings() { return &RasterizeTile<GroupedVaryings>; }
+TileShadeFn GetLargeGroupedVaryings() { return &RasterizeTile<LargeGroupedVaryings>; }
 TileShadeFn GetDerivatives() { return &RasterizeTile<Derivatives>; }
 #else
 TileShadeFn GetConstantColor() { return nullptr; }
 TileShadeFn GetCountWrites() { return nullptr; }
 TileShadeFn GetVaryings() { return nullptr; }
 TileShadeFn GetGroupedVaryings() { return nullptr; }
+TileShadeFn GetLargeGroupedVaryings() { return nullptr; }
 TileShadeFn GetDerivatives() { return nullptr; }
 #endif
 
@@ -108,11 +117,13 @@ HWY_EXPORT(GetConstantColor);
 HWY_EXPORT(GetCountWrites);
 HWY_EXPORT(GetVaryings);
 HWY_EXPORT(GetGroupedVaryings);
+HWY_EXPORT(GetLargeGroupedVaryings);
 HWY_EXPORT(GetDerivatives);
 TileShadeFn ConstantColorShader() { return HWY_DYNAMIC_DISPATCH(GetConstantColor)(); }
 TileShadeFn CountWritesShader() { return HWY_DYNAMIC_DISPATCH(GetCountWrites)(); }
 TileShadeFn VaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetVaryings)(); }
 TileShadeFn GroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetGroupedVaryings)(); }
+TileShadeFn LargeGroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetLargeGroupedVaryings)(); }
 TileShadeFn DerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetDerivatives)(); }
 
 std::vector<int64_t> RunnableTargets() {
