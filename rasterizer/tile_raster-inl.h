@@ -17,7 +17,7 @@
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
 // and the tile raster collects up to G batches (full or packed), shades them, then writes them;
-// with `static constexpr bool kGroupPackedBatches = false;` only full batches of triangles larger
+// with `static constexpr bool kGroupAllBatches = false;` only full batches of triangles larger
 // than a 16x16 box are grouped, and the others are shaded as they come (grouping small triangles'
 // batches costs more in copies and pixel checks than the overlapped fetches save).
 // A pending packed batch or group takes a new batch only if they share no pixel (batches of one
@@ -105,11 +105,12 @@ constexpr size_t GroupBatchesOf() {
   }
 }
 
-// Whether a grouping functor's packed batches join groups too (the default) or are shaded at once.
+// Whether a grouping functor groups every batch (the default), or only the full batches of
+// triangles beyond a 16x16 box, shading packed ones and small triangles' as they come.
 template <class Functor>
-constexpr bool GroupsPackedBatches() {
-  if constexpr (requires { Functor::kGroupPackedBatches; }) {
-    return Functor::kGroupPackedBatches;
+constexpr bool GroupsAllBatches() {
+  if constexpr (requires { Functor::kGroupAllBatches; }) {
+    return Functor::kGroupAllBatches;
   } else {
     return true;
   }
@@ -216,7 +217,7 @@ class BatchShader {
 
   // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
   // quads are packed).
-  // `large_triangle`: the batch's triangle spans more than a 16x16 box (see kGroupPackedBatches).
+  // `large_triangle`: the batch's triangle spans more than a 16x16 box (see GroupsAllBatches).
   HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count,
                          bool large_triangle) {
     const uint32_t lanes = LaneBits(in.active);
@@ -228,7 +229,7 @@ class BatchShader {
       whole.lanes = lanes;
       whole.quads = 0;
       whole.quad_offset[0] = pixel_offset;
-      Shade(in, whole, large_triangle || GroupsPackedBatches<Functor>());
+      Shade(in, whole, large_triangle || GroupsAllBatches<Functor>());
     } else {
       Pack(in, old_depth, pixel_offset, lanes, quads, varying_count);
     }
@@ -376,7 +377,7 @@ class BatchShader {
 
   HWY_INLINE void ShadePacked() {
     if (kQuads == 1 || packed_.quads == 0) return;
-    Shade(packed_in_, packed_, GroupsPackedBatches<Functor>());
+    Shade(packed_in_, packed_, GroupsAllBatches<Functor>());
     packed_.quads = 0;
   }
 
@@ -394,14 +395,14 @@ class BatchShader {
 
 template <class Functor>
 HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
-                           int block_x, int block_y, const BlockEdges& be, bool clip_to_viewport) {
+                           bool large_triangle, int block_x, int block_y, const BlockEdges& be,
+                           bool clip_to_viewport) {
   const DF df;
   const DI di;
   const size_t n = hn::Lanes(df);
   const int px = job.tile_x0 + block_x * 4;
   const int py = job.tile_y0 + block_y * 4;
   const size_t block_offset = static_cast<size_t>(block_y * kQuadBlocksPerTileSide + block_x) * 16;
-  const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
   for (size_t batch = 0; batch < 16 / n; ++batch) {
     MF cover = BatchCoverage(t, be, batch);
     const VF lane_x = hn::ConvertTo(df, hn::Load(di, kBlockLaneX + batch * n));
@@ -452,6 +453,7 @@ void RasterizeTile(const TileShadeJob& job) {
     const int x0 = std::max<int>(t.min_x, job.tile_x0), x1 = std::min<int>(t.max_x, tile_x1);
     const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
     if (x0 > x1 || y0 > y1) continue;
+    const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
     // 16x16 blocks overlapping the bounding box, then their 4x4 blocks.
     for (int by16 = (y0 - job.tile_y0) / kBlockSize; by16 <= (y1 - job.tile_y0) / kBlockSize; ++by16) {
       for (int bx16 = (x0 - job.tile_x0) / kBlockSize; bx16 <= (x1 - job.tile_x0) / kBlockSize; ++bx16) {
@@ -484,7 +486,7 @@ void RasterizeTile(const TileShadeJob& job) {
             }
             if (block_outside) continue;
             const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
-            ShadeBlock(shader, job, t, bx, by, be, clip);
+            ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
           }
         }
       }

@@ -84,8 +84,11 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
                               ? Packed(object.material.normal,
                                        two_channel ? PackedTexture::Layout::kRg8 : PackedTexture::Layout::kRgba8)
                               : flat_normal_;
-    // Techniques that fetch both maps at one coordinate fetch them as one paired texture.
-    const bool maps_at_one_coordinate = draw->technique != Technique::kTexture && draw->technique != Technique::kBump;
+    // Techniques that fetch both maps at one coordinate fetch them as one paired texture
+    // (displacement with the surface's own normals reads no normal map).
+    const bool maps_at_one_coordinate =
+        draw->technique != Technique::kTexture && draw->technique != Technique::kBump &&
+        !(draw->technique == Technique::kDisplacement && object.displacement.normals == DisplacementNormals::kSurface);
     if (maps_at_one_coordinate && object.material.albedo && object.material.normal && !two_channel &&
         !object.material.normal_cube && PackedTexture::CanPair(*object.material.albedo, *object.material.normal)) {
       draw->params.albedo_normal = Paired(object.material.albedo, object.material.normal);

@@ -111,9 +111,9 @@ struct SurfaceFunctor {
   // one sample fills the core's reordering window before the next batch's sample).
   // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two. Grouping the
   // batches of small triangles (bench-sphere) cost more than it gained there, so only relief-exact
-  // groups those (tile_raster-inl.h, kGroupPackedBatches).
+  // groups those (tile_raster-inl.h, kGroupAllBatches).
   static constexpr size_t kGroupBatches = kExact ? kExactGroup : kTechnique == Technique::kTexture ? 4 : 1;
-  static constexpr bool kGroupPackedBatches = kExact;
+  static constexpr bool kGroupAllBatches = kExact;
 
   void ShadeGroup(FragmentBatch* batches, size_t count) const {
     if (count == 1) {

@@ -23,27 +23,16 @@ int WrapIndex(int i, int size, WrapMode wrap) {
 
 }  // namespace
 
-PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
+size_t PackedTexture::LayOutLevels(const Texture& texture) {
   if (texture.levels.empty() || texture.levels.size() > kMaxMipLevels) {
     throw std::invalid_argument("texture '" + texture.name + "': no mip levels or too many");
   }
-  size_t total = 0;
-  for (const TextureLevel& level : texture.levels) total += static_cast<size_t>(level.width) * level.height;
-  // 16 spare texels: a gather never reads past the end even for a garbage lane index (RG8 gathers
-  // read 4 bytes at a texel's 2, so the last texel needs 2 bytes after it too).
-  const size_t bytes_per_texel = layout == Layout::kRg8 ? 2 : 4;
-  const size_t words = ((total + kSpareTexels) * bytes_per_texel + sizeof(uint32_t) - 1) / sizeof(uint32_t);
-  allocated_bytes_ = words * sizeof(uint32_t);
-  storage_ = hwy::AllocateAligned<uint32_t>(words);
-  std::memset(storage_.get(), 0, allocated_bytes_);
-  uint8_t* const bytes = reinterpret_cast<uint8_t*>(storage_.get());
   view_.level_count = static_cast<int>(texture.levels.size());
   view_.color_space = texture.color_space;
   view_.wrap = texture.wrap;
   const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
   view_.power_of_two_repeat = texture.wrap == WrapMode::kRepeat && power_of_two(texture.levels[0].width) &&
                               power_of_two(texture.levels[0].height);
-  view_.format = layout == Layout::kRg8 ? TexelFormat::kRg8 : TexelFormat::kRgba8;
   size_t offset = 0;
   for (int k = 0; k < view_.level_count; ++k) {
     const TextureLevel& level = texture.levels[k];
@@ -52,6 +41,35 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
     view_.level_height[k] = level.height;
     view_.level_widthf[k] = static_cast<float>(level.width);
     view_.level_heightf[k] = static_cast<float>(level.height);
+    offset += static_cast<size_t>(level.width) * level.height;
+  }
+  for (int k = view_.level_count; k < kMaxMipLevels; ++k) {
+    view_.level_offset[k] = view_.level_offset[view_.level_count - 1];
+    view_.level_width[k] = view_.level_width[view_.level_count - 1];
+    view_.level_height[k] = view_.level_height[view_.level_count - 1];
+    view_.level_widthf[k] = view_.level_widthf[view_.level_count - 1];
+    view_.level_heightf[k] = view_.level_heightf[view_.level_count - 1];
+  }
+  return offset;
+}
+
+void PackedTexture::Allocate(size_t words) {
+  allocated_bytes_ = words * sizeof(uint32_t);
+  storage_ = hwy::AllocateAligned<uint32_t>(words);
+  std::memset(storage_.get(), 0, allocated_bytes_);
+}
+
+PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
+  const size_t total = LayOutLevels(texture);
+  // 16 spare texels: a gather never reads past the end even for a garbage lane index (RG8 gathers
+  // read 4 bytes at a texel's 2, so the last texel needs 2 bytes after it too).
+  const size_t bytes_per_texel = layout == Layout::kRg8 ? 2 : 4;
+  Allocate(((total + kSpareTexels) * bytes_per_texel + sizeof(uint32_t) - 1) / sizeof(uint32_t));
+  uint8_t* const bytes = reinterpret_cast<uint8_t*>(storage_.get());
+  view_.format = layout == Layout::kRg8 ? TexelFormat::kRg8 : TexelFormat::kRgba8;
+  for (int k = 0; k < view_.level_count; ++k) {
+    const TextureLevel& level = texture.levels[k];
+    const size_t offset = static_cast<size_t>(view_.level_offset[k]);
     uint32_t* dst = storage_.get() + offset;
     for (int y = 0; y < level.height; ++y) {
       for (int x = 0; x < level.width; ++x) {
@@ -76,14 +94,6 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
         }
       }
     }
-    offset += static_cast<size_t>(level.width) * level.height;
-  }
-  for (int k = view_.level_count; k < kMaxMipLevels; ++k) {
-    view_.level_offset[k] = view_.level_offset[view_.level_count - 1];
-    view_.level_width[k] = view_.level_width[view_.level_count - 1];
-    view_.level_height[k] = view_.level_height[view_.level_count - 1];
-    view_.level_widthf[k] = view_.level_widthf[view_.level_count - 1];
-    view_.level_heightf[k] = view_.level_heightf[view_.level_count - 1];
   }
   if (layout == Layout::kRg8) {
     view_.rg8 = bytes;
@@ -104,26 +114,21 @@ bool PackedTexture::CanPair(const Texture& first, const Texture& second) {
   return true;
 }
 
-PackedTexture::PackedTexture(const Texture& first, const Texture& second)
-    : PackedTexture(first, Layout::kRgba8) {
+PackedTexture::PackedTexture(const Texture& first, const Texture& second) {
   if (!CanPair(first, second)) {
     throw std::invalid_argument("textures '" + first.name + "' and '" + second.name +
                                 "' cannot be paired: they differ in size, levels, wrap, format or colour space");
   }
-  // Levels are laid out alike: the single layout's offsets index pairs.
-  size_t total = 0;
-  for (const TextureLevel& level : first.levels) total += static_cast<size_t>(level.width) * level.height;
-  const size_t words = 2 * (total + kSpareTexels);
-  hwy::AlignedFreeUniquePtr<uint32_t[]> pairs = hwy::AllocateAligned<uint32_t>(words);
-  std::memset(pairs.get(), 0, words * sizeof(uint32_t));
+  // Both have first's level tables; they index pairs.
+  const size_t total = LayOutLevels(first);
+  Allocate(2 * (total + kSpareTexels));
+  view_.format = TexelFormat::kRgba8;
   for (int k = 0; k < view_.level_count; ++k) {
     const TextureLevel& a = first.levels[k];
     const TextureLevel& b = second.levels[k];
-    uint32_t* dst = pairs.get() + 2 * static_cast<size_t>(view_.level_offset[k]);
+    uint32_t* dst = storage_.get() + 2 * static_cast<size_t>(view_.level_offset[k]);
     for (size_t i = 0; i < static_cast<size_t>(a.width) * a.height; ++i) dst[2 * i] = a.Rgba(i), dst[2 * i + 1] = b.Rgba(i);
   }
-  storage_ = std::move(pairs);
-  allocated_bytes_ = words * sizeof(uint32_t);
   view_.texels = storage_.get();
 }
 

@@ -54,6 +54,9 @@ class PackedTexture {
   size_t AllocatedBytes() const { return allocated_bytes_; }
 
  private:
+  // The view's level tables for `texture` (throws on no or too many levels); returns its texels.
+  size_t LayOutLevels(const Texture& texture);
+  void Allocate(size_t words);  // zeroed
   hwy::AlignedFreeUniquePtr<uint32_t[]> storage_;
   TextureView view_;
   size_t allocated_bytes_ = 0;

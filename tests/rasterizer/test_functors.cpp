@@ -71,10 +71,10 @@ struct GroupedVaryings : Varyings {
   }
 };
 
-// The same, grouping only the full batches of triangles beyond a 16x16 box (kGroupPackedBatches
+// The same, grouping only the full batches of triangles beyond a 16x16 box (kGroupAllBatches
 // false, as `texture` does); the others are shaded as they come, beside a pending group.
 struct LargeGroupedVaryings : GroupedVaryings {
-  static constexpr bool kGroupPackedBatches = false;
+  static constexpr bool kGroupAllBatches = false;
   explicit LargeGroupedVaryings(const void* p) : GroupedVaryings(p) {}
 };
 
