@@ -150,6 +150,19 @@ HWY_INLINE BatchWrite ResultOf(const TileShadeJob& job, const Fragments& in, con
   return w;
 }
 
+// Stores the lanes of v under `mask` to a tile buffer no other thread touches while this tile is
+// shaded. AVX-512's masked store is one instruction; AVX2's (vmaskmovps) is microcoded on AMD Zen,
+// where the four colour planes' and the depth's masked stores were two fifths of bench-wall T's
+// tile raster (perf, Zen 3): below AVX-512 the other lanes are read and stored back unchanged.
+template <class D>
+HWY_INLINE void StoreToTile(hn::Vec<D> v, hn::Mask<D> mask, D d, float* HWY_RESTRICT p) {
+#if HWY_ARCH_X86 && HWY_TARGET > HWY_AVX3
+  hn::StoreU(hn::IfThenElse(mask, v, hn::LoadU(d, p)), d, p);
+#else
+  hn::BlendedStore(v, mask, d, p);
+#endif
+}
+
 // Depth test and writes of one shaded batch, to the batch's own pixels.
 template <class Functor>
 HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out, VF old_depth,
@@ -157,11 +170,11 @@ HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const F
   const DF df;
   const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
   if (hn::AllFalse(df, w.write)) return;
-  if (job.state.depth_write) hn::BlendedStore(w.depth, w.write, df, job.depth + pixel_offset);
+  if (job.state.depth_write) StoreToTile(w.depth, w.write, df, job.depth + pixel_offset);
   if (!job.state.color_write) return;
   for (int c = 0; c < 4; ++c) {
     float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + pixel_offset;
-    hn::BlendedStore(w.channels[c], w.write, df, ptr);
+    StoreToTile(w.channels[c], w.write, df, ptr);
   }
 }
 
@@ -181,7 +194,7 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
     for (size_t q = 0; q < quads; ++q) {
       const uint8_t quad_bits = static_cast<uint8_t>((bits[q / 2] >> (4 * (q % 2))) & 0xFu);
       if (quad_bits == 0) continue;
-      hn::BlendedStore(hn::Load(dq, lanes + 4 * q), hn::LoadMaskBits(dq, &quad_bits), dq, base + quad_offset[q]);
+      StoreToTile(hn::Load(dq, lanes + 4 * q), hn::LoadMaskBits(dq, &quad_bits), dq, base + quad_offset[q]);
     }
   };
   if (job.state.depth_write) store(w.depth, job.depth);
