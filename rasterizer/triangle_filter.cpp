@@ -1,5 +1,7 @@
 #include "rasterizer/triangle_filter.h"
 
+#include <cstdint>
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "rasterizer/triangle_filter.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -13,6 +15,12 @@ namespace hn = hwy::HWY_NAMESPACE;
 // Lanes whose edge vectors are shorter than this many sub-pixels (8 pixels) are decided in int32:
 // areas and edge values stay below 2^24. Longer triangles are kept for setup to decide.
 constexpr int32_t kSmallEdge = 1 << 11;
+
+HWY_INLINE uint64_t LoadLaneBits(const uint8_t* bits) {
+  uint64_t lanes = 0;
+  for (int i = 0; i < 8; ++i) lanes |= uint64_t{bits[i]} << (8 * i);
+  return lanes;
+}
 
 size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
   const hn::ScalableTag<int32_t> di;
@@ -63,8 +71,14 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     const MI covers = hn::And(hn::And(inside(x0, y0, p1x, p1y), inside(p1x, p1y, p2x, p2y)), inside(p2x, p2y, x0, y0));
     const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(one_pixel), covers));
     const MI keep = hn::Or(hn::Or(hn::Ne(codes, zero), large), drawable);
-    count += hn::CompressBlendedStore(hn::Add(hn::Iota(di, 0), hn::Set(di, static_cast<int32_t>(t))), keep, di,
-                               reinterpret_cast<int32_t*>(kept) + count);
+    // The kept lanes' numbers one bit at a time: about one lane in ten survives on diced patches,
+    // and Highway 1.0's AVX2 Compress copied its 1 KB table onto the stack on every call (a quarter
+    // of this function's time on Zen 3).
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(di, keep, bits);
+    for (uint64_t lanes = LoadLaneBits(bits); lanes != 0; lanes &= lanes - 1) {
+      kept[count++] = static_cast<uint32_t>(t + static_cast<size_t>(__builtin_ctzll(lanes)));
+    }
   }
   for (; t < in.triangle_count; ++t) kept[count++] = static_cast<uint32_t>(t);  // setup decides
   return count;
