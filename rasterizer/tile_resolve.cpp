@@ -78,6 +78,49 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
   }
   _mm_sfence();  // streamed lines reach memory before the tile is reported done
 }
+#elif HWY_TARGET == HWY_AVX2
+// Rows 2h and 2h + 1 of 4x4 block (bx, by) as RGBA8 words: the first row in the low 128 bits.
+HWY_INLINE __m256i BlockRowPair(const float* HWY_RESTRICT color, int bx, int by, int h) {
+  const auto word = Rgba8Words(hn::Full256<float>(), color, static_cast<size_t>(SwizzledPixelOffset(bx, by) + 8 * h));
+  return _mm256_permutevar8x32_epi32(word.raw, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+}
+
+// The AVX2 form of the above: a 64-byte image line is two 32-byte streaming stores (the core's
+// write-combining buffer joins them, so the line is still not read first).
+void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
+                                  uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+  const auto stream = [&](int y, int x, __m256i pixels) {
+    uint8_t* at = rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
+    _mm256_stream_si256(reinterpret_cast<__m256i*>(at), pixels);
+  };
+  for (int by = 0; by < rect.height; by += 4) {
+    if (uniform_rows) {
+      for (int y = 0; y < 4 && by + y < rect.height; ++y) {
+        const __m256i pair = BlockRowPair(color, 0, by, y / 2);
+        const __m256i row = _mm256_permutevar8x32_epi32(pair, _mm256_set1_epi32(4 * (y % 2)));
+        for (int x = 0; x < kTileSize; x += 8) stream(by + y, x, row);
+      }
+      continue;
+    }
+    for (int bx = 0; bx < kTileSize; bx += 16) {
+      for (int h = 0; h < 2; ++h) {
+        const __m256i pairs[4] = {BlockRowPair(color, bx, by, h), BlockRowPair(color, bx + 4, by, h),
+                                  BlockRowPair(color, bx + 8, by, h), BlockRowPair(color, bx + 12, by, h)};
+        // The first row of each block's pair in its low 128 bits, the second in its high.
+        const int y = by + 2 * h;
+        if (y < rect.height) {
+          stream(y, bx, _mm256_permute2x128_si256(pairs[0], pairs[1], 0x20));
+          stream(y, bx + 8, _mm256_permute2x128_si256(pairs[2], pairs[3], 0x20));
+        }
+        if (y + 1 < rect.height) {
+          stream(y + 1, bx, _mm256_permute2x128_si256(pairs[0], pairs[1], 0x31));
+          stream(y + 1, bx + 8, _mm256_permute2x128_si256(pairs[2], pairs[3], 0x31));
+        }
+      }
+    }
+  }
+  _mm_sfence();  // streamed lines reach memory before the tile is reported done
+}
 #endif
 
 // `uniform_rows`: only the first column of 4x4 blocks is converted, the rows' first pixels repeated.
@@ -87,7 +130,7 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   const hn::RebindToUnsigned<decltype(d)> du;
   const size_t n = hn::Lanes(d);
   const size_t row_bytes = static_cast<size_t>(image_width) * 4;
-#if HWY_TARGET <= HWY_AVX3
+#if HWY_TARGET <= HWY_AVX3 || HWY_TARGET == HWY_AVX2
   const uintptr_t first_row = reinterpret_cast<uintptr_t>(rgba + static_cast<size_t>(rect.y0) * row_bytes) + rect.x0 * 4u;
   if (rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
     ResolveWholeTileRowsStreamed(color, rect, row_bytes, rgba, uniform_rows);

@@ -129,7 +129,7 @@ HWY_INLINE VU GatherGoingCells(const uint32_t* cells, VI index, MF going) {
 #if HWY_TARGET <= HWY_AVX3
   return VU{_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), going.raw, index.raw, cells, 4)};
 #else
-  return hn::GatherIndex(DU(), cells, hn::IfThenElseZero(hn::RebindMask(DI(), going), index));
+  return GatherTexels(cells, hn::IfThenElseZero(hn::RebindMask(DI(), going), index));
 #endif
 }
 
@@ -195,7 +195,7 @@ HWY_INLINE VF Level0Depth(const MaxMipView& m, VF x, VF y) {
   const CellAxis cx = CellAlong(x, w, hn::Set(df, 1.0f / m.width), one, one, w, m.power_of_two);
   const CellAxis cy = CellAlong(y, h, hn::Set(df, 1.0f / m.height), one, one, h, m.power_of_two);
   const VI index = hn::Add(hn::Mul(cy.index, hn::Set(di, m.level_width[0])), cx.index);
-  const VU cell = hn::GatherIndex(DU(), m.cells, index);
+  const VU cell = GatherTexels(m.cells, index);
   const VF fx = hn::Min(hn::Max(hn::Sub(x, cx.lo), hn::Zero(df)), one);
   const VF fy = hn::Min(hn::Max(hn::Sub(y, cy.lo), hn::Zero(df)), one);
   const VF top = Lerp(UnpackChannel(cell, 0), UnpackChannel(cell, 8), fx);

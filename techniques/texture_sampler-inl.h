@@ -15,6 +15,7 @@
 #include <hwy/contrib/math/math-inl.h>
 
 #include "rasterizer/fragments-inl.h"
+#include "techniques/texel_gather-inl.h"
 #include "techniques/texture_view.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -155,7 +156,7 @@ HWY_INLINE Rgba FetchTexelBytes(const uint32_t* texels, ColorSpace space, VI ind
   const DF df;
   const DI di;
   const DU du;
-  const VU texel = hn::GatherIndex(du, texels, index);
+  const VU texel = GatherTexels(texels, index);
   const VU byte = hn::Set(du, 0xFFu);
   const auto to_float = [&](VU bits) { return hn::ConvertTo(df, hn::BitCast(di, bits)); };
   Rgba c{to_float(hn::And(texel, byte)), to_float(hn::And(hn::ShiftRight<8>(texel), byte)),
@@ -201,7 +202,7 @@ HWY_INLINE FixedRgba FixedFromTexels(VU texel) {
 }
 
 HWY_INLINE FixedRgba FetchTexelsFixed(const uint32_t* texels, VI index) {
-  return FixedFromTexels(hn::GatherIndex(DU(), texels, index));
+  return FixedFromTexels(GatherTexels(texels, index));
 }
 
 // The weight t in [0, 1) as a Q15 int16 in both halves of each 32-bit lane.
@@ -256,13 +257,8 @@ struct FixedRgbaPair {
 
 HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
   const DU du;
-  const hn::Half<DI> dh;
-  const hn::RepartitionToWide<DU> du64;
-  const hn::RebindToSigned<decltype(du64)> di64;
-  const uint64_t* base = reinterpret_cast<const uint64_t*>(pairs);
-  const VU lower = hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index))));
-  const VU upper = hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index))));
-  return {FixedFromTexels(hn::ConcatEven(du, upper, lower)), FixedFromTexels(hn::ConcatOdd(du, upper, lower))};
+  const TexelPairs p = GatherTexelPairs(reinterpret_cast<const uint64_t*>(pairs), index);
+  return {FixedFromTexels(hn::ConcatEven(du, p.upper, p.lower)), FixedFromTexels(hn::ConcatOdd(du, p.upper, p.lower))};
 }
 
 HWY_INLINE FixedRgbaPair LerpFixedRgba(const FixedRgbaPair& a, const FixedRgbaPair& b, VI w) {
@@ -374,7 +370,7 @@ HWY_INLINE Rgba SampleAnisotropic(const TextureView& t, VF u, VF v, VF dudx, VF 
 
 // R of the texels at `index` of a kHeightFootprint texture (byte 0 is the texel's own R).
 HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
-  return UnpackChannel(hn::GatherIndex(DU(), t.texels, index), 0);
+  return UnpackChannel(GatherTexels(t.texels, index), 0);
 }
 
 // Bilinear height (the R channel) from a kHeightFootprint texture: one gather per level on repeat.
@@ -390,7 +386,7 @@ HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
     return Lerp(top, bottom, f.fy);
   }
   const BilinearFootprint f = Footprint(t, level, u, v, false);
-  const VU texel = hn::GatherIndex(du, t.texels, f.i00);
+  const VU texel = GatherTexels(t.texels, f.i00);
   const VF top = Lerp(UnpackChannel(texel, 0), UnpackChannel(texel, 8), f.fx);
   const VF bottom = Lerp(UnpackChannel(texel, 16), UnpackChannel(texel, 24), f.fx);
   return Lerp(top, bottom, f.fy);

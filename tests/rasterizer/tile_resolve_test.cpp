@@ -1,6 +1,6 @@
 // The tile resolve (rasterizer/tile_resolve.h) equals OpenGL's per-pixel UNORM8 conversion of the
-// swizzled float tile on every SIMD target: whole-width tiles on 64-byte rows (streamed on
-// AVX-512), partial tiles, rows off the line alignment and uniform rows, writing no byte outside
+// swizzled float tile on every SIMD target: whole-width tiles on 64-byte rows (streamed on AVX-512
+// and AVX2), partial tiles, rows off the line alignment and uniform rows, writing no byte outside
 // the tile.
 #include <catch2/catch.hpp>
 
@@ -71,12 +71,12 @@ TEST_CASE("the tile resolve equals the per-pixel UNORM8 conversion on every targ
     bool uniform_rows;
   };
   const Case cases[] = {
-      {{64, 0, 64, 64}, 0, false},    // whole tile on lines: streamed on AVX-512
+      {{64, 0, 64, 64}, 0, false},    // whole tile on lines: streamed on AVX-512 and AVX2
       {{128, 64, 64, 64}, 0, false},  // the same at another tile
       {{0, 128, 64, 2}, 0, false},    // whole width, two rows (the frame's last)
       {{128, 0, 40, 64}, 0, false},   // partial width
       {{64, 0, 64, 64}, 4, false},    // whole tile, rows off the lines
-      {{0, 64, 64, 37}, 0, true},     // uniform rows, whole width on lines: streamed on AVX-512
+      {{0, 64, 64, 37}, 0, true},     // uniform rows, whole width on lines: streamed on AVX-512 and AVX2
       {{64, 64, 64, 64}, 4, true},    // uniform rows off the lines
       {{128, 64, 40, 64}, 0, true},   // uniform rows, partial width
   };
