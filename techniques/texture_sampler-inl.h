@@ -378,7 +378,6 @@ HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
 // for repeat: clamp needs texel 0 twice at x0 = -1 and mirror walks backwards in odd periods, so
 // those gather the four wrapped texels' own R.
 HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
-  const DU du;
   if (t.wrap != WrapMode::kRepeat) {
     const BilinearFootprint f = Footprint(t, level, u, v, true);
     const VF top = Lerp(HeightTexel(t, f.i00), HeightTexel(t, f.i10), f.fx);
