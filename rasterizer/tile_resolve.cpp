@@ -33,6 +33,11 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> Rgba8Words(D d, const float* HWY_RES
   return hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
 }
 
+// Where pixel (x, y) of the tile lies in the image, for the streamed resolves below.
+HWY_INLINE uint8_t* ImageAt(uint8_t* HWY_RESTRICT rgba, const TileRect& rect, size_t row_bytes, int x, int y) {
+  return rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
+}
+
 #if HWY_TARGET <= HWY_AVX3
 // The 16 pixels of 4x4 block (bx, by) as RGBA8 words, row by row (lanes 4y .. 4y + 3: row y).
 HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
@@ -49,8 +54,7 @@ HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
 void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
                                   uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   const auto stream = [&](int y, int x, __m512i pixels) {
-    uint8_t* at = rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
-    _mm512_stream_si512(reinterpret_cast<__m512i*>(at), pixels);
+    _mm512_stream_si512(reinterpret_cast<__m512i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
   };
   for (int by = 0; by < rect.height; by += 4) {
     if (uniform_rows) {
@@ -90,8 +94,7 @@ HWY_INLINE __m256i BlockRowPair(const float* HWY_RESTRICT color, int bx, int by,
 void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
                                   uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   const auto stream = [&](int y, int x, __m256i pixels) {
-    uint8_t* at = rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
-    _mm256_stream_si256(reinterpret_cast<__m256i*>(at), pixels);
+    _mm256_stream_si256(reinterpret_cast<__m256i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
   };
   for (int by = 0; by < rect.height; by += 4) {
     if (uniform_rows) {

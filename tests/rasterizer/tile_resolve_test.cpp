@@ -76,7 +76,7 @@ TEST_CASE("the tile resolve equals the per-pixel UNORM8 conversion on every targ
       {{0, 128, 64, 2}, 0, false},    // whole width, two rows (the frame's last)
       {{128, 0, 40, 64}, 0, false},   // partial width
       {{64, 0, 64, 64}, 4, false},    // whole tile, rows off the lines
-      {{0, 64, 64, 37}, 0, true},     // uniform rows, whole width on lines: streamed on AVX-512 and AVX2
+      {{0, 64, 64, 37}, 0, true},     // uniform rows, whole width on lines: streamed as above
       {{64, 64, 64, 64}, 4, true},    // uniform rows off the lines
       {{128, 64, 40, 64}, 0, true},   // uniform rows, partial width
   };
