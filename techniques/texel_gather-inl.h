@@ -23,11 +23,21 @@ namespace HWY_NAMESPACE {
 
 #if HWY_TARGET != HWY_SCALAR
 
+#if HWY_TARGET == HWY_AVX2
+// The lanes of `index` in memory, for lane-by-lane loads. The empty asm says the array may have
+// changed, so the compiler reloads each index with one load instead of extracting the lanes from
+// the register (GCC's choice otherwise: vpextrd, two micro-ops on Zen, and then it spills them).
+HWY_INLINE void StoreLaneIndices(VI index, int32_t (&at)[8]) {
+  hn::Store(index, DI(), at);
+  asm("" : "+m"(at));
+}
+#endif
+
 // base[index[i]] in lane i.
 HWY_INLINE VU GatherTexels(const uint32_t* HWY_RESTRICT base, VI index) {
 #if HWY_TARGET == HWY_AVX2
   alignas(32) int32_t at[8];
-  hn::Store(index, DI(), at);
+  StoreLaneIndices(index, at);
   const auto load = [&](int i) { return static_cast<int>(base[at[i]]); };
   __m128i lower = _mm_cvtsi32_si128(load(0));
   __m128i upper = _mm_cvtsi32_si128(load(4));
@@ -49,7 +59,7 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
   const DU du;
 #if HWY_TARGET == HWY_AVX2
   alignas(32) int32_t at[8];
-  hn::Store(index, DI(), at);
+  StoreLaneIndices(index, at);
   const auto load = [&](int i) { return static_cast<long long>(base[at[i]]); };
   const auto four = [&](int first) {
     const __m128i a = _mm_insert_epi64(_mm_cvtsi64_si128(load(first)), load(first + 1), 1);
@@ -63,6 +73,58 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
   const hn::RebindToSigned<decltype(du64)> di64;
   return {hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index)))),
           hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index))))};
+#endif
+}
+
+// A bilinear footprint's row where each lane's +x texel follows its own in memory: left =
+// base[index[i]], right = base[index[i] + 1]. On AVX2 one 64-bit load per lane fetches both (16
+// loads of the two rows' 32 texels become 8 per row, and no 32-bit inserts).
+struct TexelRow {
+  VU left, right;
+};
+HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) {
+#if HWY_TARGET == HWY_AVX2
+  alignas(32) int32_t at[8];
+  StoreLaneIndices(index, at);
+  const auto two_lanes = [&](int a, int b) {  // (left, right) of lane a, then of lane b
+    return _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + at[a])),
+                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + at[b])));
+  };
+  // Lanes 0 1 | 4 5 and 2 3 | 6 7, so one in-lane shuffle each puts lefts and rights in order.
+  const __m256 a = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(two_lanes(0, 1)), two_lanes(4, 5), 1));
+  const __m256 b = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(two_lanes(2, 3)), two_lanes(6, 7), 1));
+  return {VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)))},
+          VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)))}};
+#else
+  return {GatherTexels(base, index), GatherTexels(base, hn::Add(index, hn::Set(DI(), 1)))};
+#endif
+}
+
+// GatherTexelRow of a paired texture (two 32-bit texels per 64-bit word): the first and second
+// textures' left and right texels. On AVX2 one 128-bit load per lane and a 4x4 transpose.
+struct TexelPairRow {
+  VU first_left, second_left, first_right, second_right;
+};
+HWY_INLINE TexelPairRow GatherTexelPairRow(const uint64_t* HWY_RESTRICT base, VI index) {
+#if HWY_TARGET == HWY_AVX2
+  alignas(32) int32_t at[8];
+  StoreLaneIndices(index, at);
+  const auto two_lanes = [&](int a, int b) {  // lane a's four texels in the lower half, lane b's in the upper
+    const __m128i lower = _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + at[a]));
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(lower),
+                                   _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + at[b])), 1);
+  };
+  const __m256i y0 = two_lanes(0, 4), y1 = two_lanes(1, 5), y2 = two_lanes(2, 6), y3 = two_lanes(3, 7);
+  const __m256i lefts01 = _mm256_unpacklo_epi32(y0, y1), lefts23 = _mm256_unpacklo_epi32(y2, y3);
+  const __m256i rights01 = _mm256_unpackhi_epi32(y0, y1), rights23 = _mm256_unpackhi_epi32(y2, y3);
+  return {VU{_mm256_unpacklo_epi64(lefts01, lefts23)}, VU{_mm256_unpackhi_epi64(lefts01, lefts23)},
+          VU{_mm256_unpacklo_epi64(rights01, rights23)}, VU{_mm256_unpackhi_epi64(rights01, rights23)}};
+#else
+  const DU du;
+  const TexelPairs left = GatherTexelPairs(base, index);
+  const TexelPairs right = GatherTexelPairs(base, hn::Add(index, hn::Set(DI(), 1)));
+  return {hn::ConcatEven(du, left.upper, left.lower), hn::ConcatOdd(du, left.upper, left.lower),
+          hn::ConcatEven(du, right.upper, right.lower), hn::ConcatOdd(du, right.upper, right.lower)};
 #endif
 }
 

@@ -39,6 +39,27 @@ HWY_INLINE VF TextureLod(const TextureView& t, VF dudx, VF dvdx, VF dudy, VF dvd
   return hn::Mul(hn::Set(df, 0.5f), hn::Log2(df, hn::Max(rho2, hn::Set(df, 1e-20f))));
 }
 
+// float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
+// nearest (RoundInRange). On AVX2 the bare conversion instruction: Highway's ConvertTo and
+// NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
+// converts a dozen vectors. Lanes out of range (floored coordinates near the 1e6 limit on levels
+// over 2048 texels wide) give INT_MIN there instead of saturating; a repeat wrap's AND still puts
+// either in the level.
+HWY_INLINE VI TruncateInRange(VF x) {
+#if HWY_TARGET == HWY_AVX2
+  return VI{_mm256_cvttps_epi32(x.raw)};
+#else
+  return hn::ConvertTo(DI(), x);
+#endif
+}
+HWY_INLINE VI RoundInRange(VF x) {
+#if HWY_TARGET == HWY_AVX2
+  return VI{_mm256_cvtps_epi32(x.raw)};  // MXCSR's default rounding: to nearest, ties to even
+#else
+  return hn::NearestInt(x);
+#endif
+}
+
 // Integer texel index i (as float) wrapped into [0, size) by the texture's wrap mode.
 HWY_INLINE VF WrapTexel(VF i, VF size, WrapMode wrap) {
   const DF df;
@@ -74,7 +95,7 @@ HWY_INLINE LevelLanes GatherLevels(const TextureView& t, VI level) {
   const DF df;
   const DI di;
   const VF w = hn::GatherIndex(df, t.level_widthf, level);
-  return {w, hn::GatherIndex(df, t.level_heightf, level), hn::ConvertTo(di, w), hn::GatherIndex(di, t.level_offset, level)};
+  return {w, hn::GatherIndex(df, t.level_heightf, level), TruncateInRange(w), hn::GatherIndex(di, t.level_offset, level)};
 }
 // Every lane on level k (the usual case: the LOD changes slowly across a 4x4 block): broadcasts
 // instead of three gathers.
@@ -114,17 +135,17 @@ HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l
     // i mod 2^n = i AND (2^n - 1) for every int32 i, negative ones included. Indices beyond
     // int32 (|u| near the 1e6 limit on big levels) still AND into the level.
     const VI one = hn::Set(di, 1);
-    const VI mask_x = hn::Sub(l.row_width, one), mask_y = hn::Sub(hn::ConvertTo(di, l.height), one);
-    const VI ix = hn::ConvertTo(di, x0), iy = hn::ConvertTo(di, y0);
+    const VI mask_x = hn::Sub(l.row_width, one), mask_y = hn::Sub(TruncateInRange(l.height), one);
+    const VI ix = TruncateInRange(x0), iy = TruncateInRange(y0);
     xa = hn::And(ix, mask_x), ya = hn::And(iy, mask_y);
     xb = hn::And(hn::Add(ix, one), mask_x), yb = hn::And(hn::Add(iy, one), mask_y);
   } else {
     const VF one = hn::Set(df, 1.0f);
-    xa = hn::ConvertTo(di, WrapTexel(x0, l.width, t.wrap));
-    ya = hn::ConvertTo(di, WrapTexel(y0, l.height, t.wrap));
+    xa = TruncateInRange(WrapTexel(x0, l.width, t.wrap));
+    ya = TruncateInRange(WrapTexel(y0, l.height, t.wrap));
     if (need_all) {
-      xb = hn::ConvertTo(di, WrapTexel(hn::Add(x0, one), l.width, t.wrap));
-      yb = hn::ConvertTo(di, WrapTexel(hn::Add(y0, one), l.height, t.wrap));
+      xb = TruncateInRange(WrapTexel(hn::Add(x0, one), l.width, t.wrap));
+      yb = TruncateInRange(WrapTexel(hn::Add(y0, one), l.height, t.wrap));
     }
   }
   const VI row_a = hn::Add(l.offset, hn::Mul(ya, l.row_width));
@@ -209,7 +230,7 @@ HWY_INLINE FixedRgba FetchTexelsFixed(const uint32_t* texels, VI index) {
 HWY_INLINE VI FixedWeight(VF t) {
   const DF df;
   const DI di;
-  const VI w = hn::Min(hn::NearestInt(hn::Mul(t, hn::Set(df, 32768.0f))), hn::Set(di, 32767));
+  const VI w = hn::Min(RoundInRange(hn::Mul(t, hn::Set(df, 32768.0f))), hn::Set(di, 32767));
   return hn::Or(w, hn::ShiftLeft<16>(w));
 }
 
@@ -223,19 +244,41 @@ HWY_INLINE FixedRgba LerpFixedRgba(const FixedRgba& a, const FixedRgba& b, VI w)
   return {LerpFixed(a.rb, b.rb, w), LerpFixed(a.ga, b.ga, w)};
 }
 
+// A footprint row's two texels (left at the index, right at the next one), as FixedRgba or
+// FixedRgbaPair.
+template <class Fixed>
+struct FixedRow {
+  Fixed left, right;
+};
+
+HWY_INLINE FixedRow<FixedRgba> FetchRowFixed(const uint32_t* texels, VI index) {
+  const TexelRow row = GatherTexelRow(texels, index);
+  return {FixedFromTexels(row.left), FixedFromTexels(row.right)};
+}
+
 // The bilinear footprint's four fetches (`fetch(index)`: a FixedRgba, or a FixedRgbaPair of a
-// paired texture) blended by its fixed-point weights.
-template <class Fetch>
-HWY_INLINE auto BilinearFixed(const TextureView& t, VI level, VF u, VF v, const Fetch& fetch) {
+// paired texture) blended by its fixed-point weights. Where every lane's +x texel follows its own
+// in memory (everywhere but a wrapped or clamped last column, and mirror's odd periods; then the
+// bottom row's are adjacent too), `fetch_row` fetches each row's two texels at once.
+template <class Fetch, class FetchRow>
+HWY_INLINE auto BilinearFixed(const TextureView& t, VI level, VF u, VF v, const Fetch& fetch,
+                              const FetchRow& fetch_row) {
+  const DI di;
   const BilinearFootprint f = Footprint(t, level, u, v, true);
-  const VI wx = FixedWeight(f.fx);
+  const VI wx = FixedWeight(f.fx), wy = FixedWeight(f.fy);
+  if (hn::AllTrue(di, hn::Eq(f.i10, hn::Add(f.i00, hn::Set(di, 1))))) {
+    const auto top = fetch_row(f.i00), bottom = fetch_row(f.i01);
+    return LerpFixedRgba(LerpFixedRgba(top.left, top.right, wx), LerpFixedRgba(bottom.left, bottom.right, wx), wy);
+  }
   const auto top = LerpFixedRgba(fetch(f.i00), fetch(f.i10), wx);
   const auto bottom = LerpFixedRgba(fetch(f.i01), fetch(f.i11), wx);
-  return LerpFixedRgba(top, bottom, FixedWeight(f.fy));
+  return LerpFixedRgba(top, bottom, wy);
 }
 
 HWY_INLINE FixedRgba SampleBilinearFixed(const TextureView& t, VI level, VF u, VF v) {
-  return BilinearFixed(t, level, u, v, [&](VI index) { return FetchTexelsFixed(t.texels, index); });
+  return BilinearFixed(
+      t, level, u, v, [&](VI index) { return FetchTexelsFixed(t.texels, index); },
+      [&](VI index) { return FetchRowFixed(t.texels, index); });
 }
 
 HWY_INLINE Rgba FromFixed(const FixedRgba& c) {
@@ -261,12 +304,20 @@ HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
   return {FixedFromTexels(hn::ConcatEven(du, p.upper, p.lower)), FixedFromTexels(hn::ConcatOdd(du, p.upper, p.lower))};
 }
 
+HWY_INLINE FixedRow<FixedRgbaPair> FetchPairRowFixed(const uint32_t* pairs, VI index) {
+  const TexelPairRow row = GatherTexelPairRow(reinterpret_cast<const uint64_t*>(pairs), index);
+  return {{FixedFromTexels(row.first_left), FixedFromTexels(row.second_left)},
+          {FixedFromTexels(row.first_right), FixedFromTexels(row.second_right)}};
+}
+
 HWY_INLINE FixedRgbaPair LerpFixedRgba(const FixedRgbaPair& a, const FixedRgbaPair& b, VI w) {
   return {LerpFixedRgba(a.first, b.first, w), LerpFixedRgba(a.second, b.second, w)};
 }
 
 HWY_INLINE FixedRgbaPair SampleBilinearPairFixed(const TextureView& t, VI level, VF u, VF v) {
-  return BilinearFixed(t, level, u, v, [&](VI index) { return FetchPairsFixed(t.texels, index); });
+  return BilinearFixed(
+      t, level, u, v, [&](VI index) { return FetchPairsFixed(t.texels, index); },
+      [&](VI index) { return FetchPairRowFixed(t.texels, index); });
 }
 
 HWY_INLINE Rgba SampleBilinear(const TextureView& t, VI level, VF u, VF v) {
@@ -292,7 +343,7 @@ HWY_INLINE MipPair SelectMips(const TextureView& t, VF lod) {
   lod = hn::Min(hn::Max(lod, hn::Zero(df)), hn::Set(df, max_level));  // NaN -> 0 via Max
   const VF base = hn::Floor(lod);
   MipPair m;
-  m.level0 = hn::ConvertTo(di, base);
+  m.level0 = TruncateInRange(base);
   m.level1 = hn::Min(hn::Add(m.level0, hn::Set(di, 1)), hn::Set(di, t.level_count - 1));
   m.blend = hn::Sub(lod, base);
   return m;
