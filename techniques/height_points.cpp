@@ -13,6 +13,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "techniques/texel_gather-inl.h"
+
 #if HWY_ONCE
 namespace knurl {
 namespace {
@@ -72,7 +74,6 @@ float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv) {
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
 
 #if HWY_TARGET != HWY_SCALAR
 // One texel index along an axis, wrapped into [0, size) as the scalar path's int64 & (size - 1):
@@ -84,10 +85,8 @@ V WrappedFloor(V floor, V size, V inv_size) {
 }
 
 void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const float* v, size_t count, float* out) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
-  using VF = hn::Vec<decltype(df)>;
-  using VI = hn::Vec<decltype(di)>;
+  const DF df;
+  const DI di;
   const size_t lanes = hn::Lanes(df);
   const VF w = hn::Set(df, static_cast<float>(level.width)), h = hn::Set(df, static_cast<float>(level.height));
   const VF inv_w = hn::Set(df, 1.0f / level.width), inv_h = hn::Set(df, 1.0f / level.height);
@@ -95,7 +94,7 @@ void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const floa
   const VI row = hn::Set(di, level.width), one_i = hn::Set(di, 1), byte = hn::Set(di, 0xFF);
   const VF one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f), to_unit = hn::Set(df, 1.0f / 255.0f);
   const VF infinity = hn::Set(df, INFINITY);
-  const int32_t* texels = reinterpret_cast<const int32_t*>(level.texels.data());
+  const uint32_t* texels = level.texels.data();
   const auto batch = [&](VF pu, VF pv) {
     const auto finite = hn::And(hn::Lt(hn::Abs(pu), infinity), hn::Lt(hn::Abs(pv), infinity));
     pu = hn::IfThenElseZero(finite, pu), pv = hn::IfThenElseZero(finite, pv);  // safe indices
@@ -103,15 +102,22 @@ void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const floa
     const VF fx0 = hn::Floor(x), fy0 = hn::Floor(y);
     const VF fx = hn::Sub(x, fx0), fy = hn::Sub(y, fy0);
     // The masks only matter where u W overflowed to infinity (the result is NaN then, as the
-    // reference's): they keep the gathers inside the level.
-    const VI x0 = hn::And(hn::ConvertTo(di, WrappedFloor(fx0, w, inv_w)), mask_x);
-    const VI y0 = hn::And(hn::ConvertTo(di, WrappedFloor(fy0, h, inv_h)), mask_y);
+    // reference's): they keep the fetches inside the level.
+    const VI x0 = hn::And(TruncateInRange(WrappedFloor(fx0, w, inv_w)), mask_x);
+    const VI y0 = hn::And(TruncateInRange(WrappedFloor(fy0, h, inv_h)), mask_y);
     const VI x1 = hn::And(hn::Add(x0, one_i), mask_x);
     const VI r0 = hn::Mul(y0, row), r1 = hn::Mul(hn::And(hn::Add(y0, one_i), mask_y), row);
-    const auto at = [&](VI index) {
-      return hn::Mul(hn::ConvertTo(df, hn::And(hn::GatherIndex(di, texels, index), byte)), to_unit);
+    const auto height = [&](VU texel) {
+      return hn::Mul(hn::ConvertTo(df, hn::And(hn::BitCast(di, texel), byte)), to_unit);
     };
-    const VF h00 = at(hn::Add(r0, x0)), h10 = at(hn::Add(r0, x1)), h01 = at(hn::Add(r1, x0)), h11 = at(hn::Add(r1, x1));
+    VF h00, h10, h01, h11;
+    if (hn::AllTrue(di, hn::Eq(x1, hn::Add(x0, one_i)))) {  // no lane on the last column
+      const TexelRow top = GatherTexelRow(texels, hn::Add(r0, x0)), bottom = GatherTexelRow(texels, hn::Add(r1, x0));
+      h00 = height(top.left), h10 = height(top.right), h01 = height(bottom.left), h11 = height(bottom.right);
+    } else {
+      const auto at = [&](VI index) { return height(GatherTexels(texels, index)); };
+      h00 = at(hn::Add(r0, x0)), h10 = at(hn::Add(r0, x1)), h01 = at(hn::Add(r1, x0)), h11 = at(hn::Add(r1, x1));
+    }
     const VF gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
     const VF top = hn::Add(hn::Mul(h00, gx), hn::Mul(h10, fx)), bottom = hn::Add(hn::Mul(h01, gx), hn::Mul(h11, fx));
     return hn::IfThenElseZero(finite, hn::Add(hn::Mul(top, gy), hn::Mul(bottom, fy)));

@@ -1,5 +1,6 @@
-// Texel gathers for the samplers: one 32-bit texel per lane, or one 64-bit texel pair per lane of
-// a half vector. AVX-512 and SSE4 use Highway's gathers. On AVX2 the lanes are loaded one by one
+// Texel gathers for the samplers (one 32-bit texel per lane, one 64-bit texel pair per lane of a
+// half vector, or a footprint row's two adjacent texels), and the float-to-index conversions
+// before them. AVX-512 and SSE4 use Highway's gathers. On AVX2 the lanes are loaded one by one
 // and assembled: AMD Zen's vpgatherdd ymm is microcoded (39 micro-ops, 28 cycles of latency on Zen
 // 3, against 8 loads and 8 inserts here), and a trilinear sample's eight gathers alone overflow
 // the core's reorder buffer, so no two samples' fetches overlap. Results are the same bits either
@@ -32,6 +33,27 @@ HWY_INLINE void StoreLaneIndices(VI index, int32_t (&at)[8]) {
   asm("" : "+m"(at));
 }
 #endif
+
+// float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
+// nearest (RoundInRange). On AVX2 the bare conversion instruction: Highway's ConvertTo and
+// NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
+// converts a dozen vectors. Lanes out of range (floored coordinates near the 1e6 limit on levels
+// over 2048 texels wide) give INT_MIN there instead of saturating; a repeat wrap's AND still puts
+// either in the level.
+HWY_INLINE VI TruncateInRange(VF x) {
+#if HWY_TARGET == HWY_AVX2
+  return VI{_mm256_cvttps_epi32(x.raw)};
+#else
+  return hn::ConvertTo(DI(), x);
+#endif
+}
+HWY_INLINE VI RoundInRange(VF x) {
+#if HWY_TARGET == HWY_AVX2
+  return VI{_mm256_cvtps_epi32(x.raw)};  // MXCSR's default rounding: to nearest, ties to even
+#else
+  return hn::NearestInt(x);
+#endif
+}
 
 // base[index[i]] in lane i.
 HWY_INLINE VU GatherTexels(const uint32_t* HWY_RESTRICT base, VI index) {

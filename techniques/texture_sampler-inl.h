@@ -39,27 +39,6 @@ HWY_INLINE VF TextureLod(const TextureView& t, VF dudx, VF dvdx, VF dudy, VF dvd
   return hn::Mul(hn::Set(df, 0.5f), hn::Log2(df, hn::Max(rho2, hn::Set(df, 1e-20f))));
 }
 
-// float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
-// nearest (RoundInRange). On AVX2 the bare conversion instruction: Highway's ConvertTo and
-// NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
-// converts a dozen vectors. Lanes out of range (floored coordinates near the 1e6 limit on levels
-// over 2048 texels wide) give INT_MIN there instead of saturating; a repeat wrap's AND still puts
-// either in the level.
-HWY_INLINE VI TruncateInRange(VF x) {
-#if HWY_TARGET == HWY_AVX2
-  return VI{_mm256_cvttps_epi32(x.raw)};
-#else
-  return hn::ConvertTo(DI(), x);
-#endif
-}
-HWY_INLINE VI RoundInRange(VF x) {
-#if HWY_TARGET == HWY_AVX2
-  return VI{_mm256_cvtps_epi32(x.raw)};  // MXCSR's default rounding: to nearest, ties to even
-#else
-  return hn::NearestInt(x);
-#endif
-}
-
 // Integer texel index i (as float) wrapped into [0, size) by the texture's wrap mode.
 HWY_INLINE VF WrapTexel(VF i, VF size, WrapMode wrap) {
   const DF df;
