@@ -72,13 +72,17 @@ HWY_INLINE VU GatherTexels(const uint32_t* HWY_RESTRICT base, VI index) {
 #endif
 }
 
-// The 64-bit words base[index[i]]: lanes 0 .. N/2-1 of `index` into `lower`, the others into
-// `upper`, each word's low half in the even 32-bit lane.
+// The two texels of the 64-bit words base[index[i]] of a paired texture: `first` the words' low
+// halves, `second` their high halves. The words are fetched into two half-index vectors (lanes
+// 0 .. N/2-1, then the others), each word's low half in an even 32-bit lane, and split apart.
 struct TexelPairs {
-  VU lower, upper;
+  VU first, second;
 };
 HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI index) {
   const DU du;
+  const auto split = [&](VU lower, VU upper) {
+    return TexelPairs{hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
+  };
 #if HWY_TARGET == HWY_AVX2
   alignas(32) int32_t at[8];
   StoreLaneIndices(index, at);
@@ -88,13 +92,13 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
     const __m128i b = _mm_insert_epi64(_mm_cvtsi64_si128(load(first + 2)), load(first + 3), 1);
     return VU{_mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1)};
   };
-  return {four(0), four(4)};
+  return split(four(0), four(4));
 #else
   const hn::Half<DI> dh;
   const hn::RepartitionToWide<DU> du64;
   const hn::RebindToSigned<decltype(du64)> di64;
-  return {hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index)))),
-          hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index))))};
+  return split(hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index)))),
+               hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index)))));
 #endif
 }
 
@@ -142,11 +146,9 @@ HWY_INLINE TexelPairRow GatherTexelPairRow(const uint64_t* HWY_RESTRICT base, VI
   return {VU{_mm256_unpacklo_epi64(lefts01, lefts23)}, VU{_mm256_unpackhi_epi64(lefts01, lefts23)},
           VU{_mm256_unpacklo_epi64(rights01, rights23)}, VU{_mm256_unpackhi_epi64(rights01, rights23)}};
 #else
-  const DU du;
   const TexelPairs left = GatherTexelPairs(base, index);
   const TexelPairs right = GatherTexelPairs(base, hn::Add(index, hn::Set(DI(), 1)));
-  return {hn::ConcatEven(du, left.upper, left.lower), hn::ConcatOdd(du, left.upper, left.lower),
-          hn::ConcatEven(du, right.upper, right.lower), hn::ConcatOdd(du, right.upper, right.lower)};
+  return {left.first, left.second, right.first, right.second};
 #endif
 }
 

@@ -272,15 +272,14 @@ HWY_INLINE Rgba FromFixed(const FixedRgba& c) {
 
 // Both texels of a paired texture (PackedTexture's two-texture layout) at `index`: one 64-bit
 // element per lane, so two gathers of half the lanes fetch what two full-width 32-bit gathers
-// would (a gather costs per element), then the even and odd words are split apart.
+// would (a gather costs per element).
 struct FixedRgbaPair {
   FixedRgba first, second;
 };
 
 HWY_INLINE FixedRgbaPair FetchPairsFixed(const uint32_t* pairs, VI index) {
-  const DU du;
   const TexelPairs p = GatherTexelPairs(reinterpret_cast<const uint64_t*>(pairs), index);
-  return {FixedFromTexels(hn::ConcatEven(du, p.upper, p.lower)), FixedFromTexels(hn::ConcatOdd(du, p.upper, p.lower))};
+  return {FixedFromTexels(p.first), FixedFromTexels(p.second)};
 }
 
 HWY_INLINE FixedRow<FixedRgbaPair> FetchPairRowFixed(const uint32_t* pairs, VI index) {
