@@ -61,7 +61,7 @@ struct Renderer::Impl {
   std::unique_ptr<tbb::global_control> more_workers;
   tbb::task_arena arena;
   tbb::enumerable_thread_specific<ScratchTile> scratch;
-  std::vector<std::unique_ptr<Binner>> binners;  // one per chunk slot of a wave, reused
+  std::vector<std::unique_ptr<Binner>> binners;  // two banks of one per chunk of a wave, reused
 };
 
 Renderer::Renderer(int threads)
@@ -93,100 +93,112 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       const size_t count = draws[d].geometry->ChunkCount();
       for (size_t c = 0; c < count; ++c) chunks.push_back({d, c});
     }
-    while (impl_->binners.size() < std::min(wave_size, std::max<size_t>(chunks.size(), 1))) {
-      impl_->binners.push_back(std::make_unique<Binner>());
-    }
-    const bool use_scratch = tile_done && chunks.size() <= wave_size;
+    const size_t wave_count = std::max<size_t>(1, (chunks.size() + wave_size - 1) / wave_size);
+    // Two banks of binners once there is more than one wave: the next wave bins into one while
+    // the tiles drain the other.
+    const size_t binner_count = std::min(wave_count, size_t{2}) * wave_size;
+    while (impl_->binners.size() < binner_count) impl_->binners.push_back(std::make_unique<Binner>());
+    const bool use_scratch = tile_done && wave_count == 1;
     if (!use_scratch) target.EnsureStorage();
-    size_t first = 0;
-    bool cleared = false;
-    do {
-      const size_t last = std::min(chunks.size(), first + wave_size);
-      // Front end: each chunk into its own binner.
-      ForkJoinEdges front_end;
-      front_end.Fork();
-      tbb::parallel_for(
-          tbb::blocked_range<size_t>(first, last, 1),
-          [&](const tbb::blocked_range<size_t>& range) {
-            front_end.EnterBody();
-            for (size_t i = range.begin(); i != range.end(); ++i) {
-              const DrawCommand& draw = draws[chunks[i].draw];
-              Binner& binner = *impl_->binners[i - first];
-              BinnerConfig config;
-              config.viewport = {target.Width(), target.Height()};
-              config.tiles_x = target.TilesX();
-              config.tiles_y = target.TilesY();
-              config.varying_count = draw.geometry->VaryingCount();
-              config.cull = draw.state.cull;
-              config.guard_band = guard_band;
-              binner.Reset(config);
-              draw.geometry->EmitChunk(chunks[i].chunk, binner);
-            }
-            front_end.LeaveBody();
-          },
-          tbb::simple_partitioner());
-      front_end.Join();
-      size_t wave_bytes = 0;
-      for (size_t i = first; i < last; ++i) {
-        const Binner& binner = *impl_->binners[i - first];
-        stats.submitted_triangles += binner.SubmittedTriangles();
-        stats.set_up_triangles += binner.SetUpTriangles();
-        wave_bytes += binner.ArenaBytes();
+
+    auto binner_of = [&](size_t wave, size_t i) -> Binner& {
+      return *impl_->binners[(wave % 2) * wave_size + (i - wave * wave_size)];
+    };
+    auto wave_end = [&](size_t wave) { return std::min(chunks.size(), (wave + 1) * wave_size); };
+
+    // Front end: one chunk into its own binner.
+    auto bin_chunk = [&](size_t wave, size_t i) {
+      const DrawCommand& draw = draws[chunks[i].draw];
+      Binner& binner = binner_of(wave, i);
+      BinnerConfig config;
+      config.viewport = {target.Width(), target.Height()};
+      config.tiles_x = target.TilesX();
+      config.tiles_y = target.TilesY();
+      config.varying_count = draw.geometry->VaryingCount();
+      config.cull = draw.state.cull;
+      config.guard_band = guard_band;
+      binner.Reset(config);
+      draw.geometry->EmitChunk(chunks[i].chunk, binner);
+    };
+
+    // Back end: one tile replays the wave's chunks in order.
+    auto shade_tile = [&](size_t wave, int tile) {
+      const size_t first = wave * wave_size, last = wave_end(wave);
+      TileShadeJob job;
+      const int tile_y0 = (tile / target.TilesX()) * kTileSize;
+      ScratchTile* scratch = use_scratch ? &impl_->scratch.local() : nullptr;
+      if (scratch) {
+        job.color = scratch->color.get();
+        job.depth = scratch->depth.get();
+        if (!scratch->Holds(clear, tile_y0, target.Height())) {
+          ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
+        }
+        scratch->Remember(clear, tile_y0, target.Height());
+      } else {
+        job.color = target.TileColor(tile);
+        job.depth = target.TileDepth(tile);
+        if (wave == 0) ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
       }
-      stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, wave_bytes);
-      ++stats.waves;
-      // Back end: every tile replays this wave's chunks in order.
-      ForkJoinEdges back_end;
-      back_end.Fork();
+      job.tile_x0 = (tile % target.TilesX()) * kTileSize;
+      job.tile_y0 = tile_y0;
+      job.tile_w = std::min(kTileSize, target.Width() - job.tile_x0);
+      job.tile_h = std::min(kTileSize, target.Height() - job.tile_y0);
+      job.output = output;
+      for (size_t i = first; i < last; ++i) {
+        const Binner& binner = binner_of(wave, i);
+        const auto& list = binner.TileList(tile);
+        if (list.empty()) continue;
+        if (scratch) scratch->holds_clear = false;  // shaded from here on
+        const DrawCommand& draw = draws[chunks[i].draw];
+        job.params = draw.params;
+        job.arena = binner.Arena();
+        job.triangles = list.data();
+        job.triangle_count = list.size();
+        job.state = draw.state;
+        draw.shade(job);
+      }
+      if (last == chunks.size() && tile_done) tile_done(tile, job.color, job.depth, scratch && scratch->holds_clear);
+    };
+
+    auto wave_bytes = [&](size_t wave) {
+      size_t bytes = 0;
+      for (size_t i = wave * wave_size; i < wave_end(wave); ++i) bytes += binner_of(wave, i).ArenaBytes();
+      return bytes;
+    };
+
+    // Step s bins wave s while the tiles shade wave s - 1: one parallel loop over both, so a
+    // thread that runs out of tiles bins instead of waiting at a barrier between the two.
+    for (size_t step = 0; step <= wave_count; ++step) {
+      const bool binning = step < wave_count, shading = step > 0;
+      const size_t bin_first = step * wave_size;
+      const size_t bin_items = binning ? wave_end(step) - bin_first : 0;
+      const size_t items = bin_items + (shading ? static_cast<size_t>(tile_count) : 0);
+      ForkJoinEdges edges;
+      edges.Fork();
       tbb::parallel_for(
-          tbb::blocked_range<int>(0, tile_count, 1),
-          [&](const tbb::blocked_range<int>& range) {
-            back_end.EnterBody();
-            for (int tile = range.begin(); tile != range.end(); ++tile) {
-              TileShadeJob job;
-              const int tile_y0 = (tile / target.TilesX()) * kTileSize;
-              ScratchTile* scratch = use_scratch ? &impl_->scratch.local() : nullptr;
-              if (scratch) {
-                job.color = scratch->color.get();
-                job.depth = scratch->depth.get();
-                if (!scratch->Holds(clear, tile_y0, target.Height())) {
-                  ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
-                }
-                scratch->Remember(clear, tile_y0, target.Height());
+          tbb::blocked_range<size_t>(0, items, 1),
+          [&](const tbb::blocked_range<size_t>& range) {
+            edges.EnterBody();
+            for (size_t item = range.begin(); item != range.end(); ++item) {
+              if (item < bin_items) {
+                bin_chunk(step, bin_first + item);
               } else {
-                job.color = target.TileColor(tile);
-                job.depth = target.TileDepth(tile);
-                if (!cleared) ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
-              }
-              job.tile_x0 = (tile % target.TilesX()) * kTileSize;
-              job.tile_y0 = tile_y0;
-              job.tile_w = std::min(kTileSize, target.Width() - job.tile_x0);
-              job.tile_h = std::min(kTileSize, target.Height() - job.tile_y0);
-              job.output = output;
-              for (size_t i = first; i < last; ++i) {
-                const Binner& binner = *impl_->binners[i - first];
-                const auto& list = binner.TileList(tile);
-                if (list.empty()) continue;
-                if (scratch) scratch->holds_clear = false;  // shaded from here on
-                const DrawCommand& draw = draws[chunks[i].draw];
-                job.params = draw.params;
-                job.arena = binner.Arena();
-                job.triangles = list.data();
-                job.triangle_count = list.size();
-                job.state = draw.state;
-                draw.shade(job);
-              }
-              if (last == chunks.size() && tile_done) {
-                tile_done(tile, job.color, job.depth, scratch && scratch->holds_clear);
+                shade_tile(step - 1, static_cast<int>(item - bin_items));
               }
             }
-            back_end.LeaveBody();
+            edges.LeaveBody();
           },
           tbb::simple_partitioner());
-      back_end.Join();
-      cleared = true;
-      first = last;
-    } while (first < chunks.size());
+      edges.Join();
+      if (!binning) break;
+      for (size_t i = bin_first; i < wave_end(step); ++i) {
+        stats.submitted_triangles += binner_of(step, i).SubmittedTriangles();
+        stats.set_up_triangles += binner_of(step, i).SetUpTriangles();
+      }
+      ++stats.waves;
+      stats.peak_binned_bytes =
+          std::max(stats.peak_binned_bytes, wave_bytes(step) + (shading ? wave_bytes(step - 1) : 0));
+    }
     frame_edges.LeaveBody();
   });
   frame_edges.Join();

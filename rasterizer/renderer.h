@@ -1,7 +1,8 @@
 // Renderer: runs one frame. Front end (vertex, clip, setup, bin) in parallel over chunks of every
 // draw; back end in parallel over tiles, one thread owning a tile at a time (no locks on pixels),
 // each tile replaying its chunks in submission order so the image is the same for any thread count.
-// Work is done in waves of chunks, so binned memory stays bounded however many triangles a draw emits.
+// Work is done in waves of chunks, so binned memory stays bounded however many triangles a draw emits;
+// the next wave is binned beside the tiles that shade the current one.
 #pragma once
 
 #include <cstdint>
