@@ -3,20 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rasterizer/varying_planes.h"
+
 namespace knurl {
 namespace {
-
-struct PlaneBuilder {
-  double x0, y0, e1x, e1y, e2x, e2y, inv_area;
-  double ref_x, ref_y;
-  Plane Build(double f0, double f1, double f2) const {
-    const double d1 = f1 - f0, d2 = f2 - f0;
-    const double dx = (d1 * e2y - d2 * e1y) * inv_area;
-    const double dy = (d2 * e1x - d1 * e2x) * inv_area;
-    const double c = f0 + dx * (ref_x - x0) + dy * (ref_y - y0);
-    return {static_cast<float>(c), static_cast<float>(dx), static_cast<float>(dy)};
-  }
-};
 
 // Boxes of up to this many pixels are tested pixel by pixel in setup.
 constexpr int64_t kCentreTestPixels = 4;
@@ -100,23 +90,19 @@ bool SetupProjectedTriangle(const ScreenVertex& p0, const ScreenVertex& p1, cons
   out.varying_count = static_cast<uint16_t>(varying_count);
 
   const double scale = 1.0 / kSubpixelOne;
-  PlaneBuilder pb;
-  pb.x0 = v[0].x * scale;
-  pb.y0 = v[0].y * scale;
-  pb.e1x = (v[1].x - v[0].x) * scale;
-  pb.e1y = (v[1].y - v[0].y) * scale;
-  pb.e2x = (v[2].x - v[0].x) * scale;
-  pb.e2y = (v[2].y - v[0].y) * scale;
-  pb.inv_area = 1.0 / (pb.e1x * pb.e2y - pb.e2x * pb.e1y);
-  pb.ref_x = out.ref_x;
-  pb.ref_y = out.ref_y;
-  out.depth = pb.Build(v[0].z, v[1].z, v[2].z);
-  out.inv_w = pb.Build(v[0].inv_w, v[1].inv_w, v[2].inv_w);
-  Plane* planes = out.VaryingPlanes();
-  for (int k = 0; k < varying_count; ++k) {
-    planes[k] = pb.Build(v[0].varyings[k] * v[0].inv_w, v[1].varyings[k] * v[1].inv_w,
-                         v[2].varyings[k] * v[2].inv_w);
-  }
+  PlaneFrame frame;
+  frame.x0 = v[0].x * scale;
+  frame.y0 = v[0].y * scale;
+  frame.e1x = (v[1].x - v[0].x) * scale;
+  frame.e1y = (v[1].y - v[0].y) * scale;
+  frame.e2x = (v[2].x - v[0].x) * scale;
+  frame.e2y = (v[2].y - v[0].y) * scale;
+  frame.inv_area = 1.0 / (frame.e1x * frame.e2y - frame.e2x * frame.e1y);
+  frame.ref_x = out.ref_x;
+  frame.ref_y = out.ref_y;
+  out.depth = PlaneOf(frame, v[0].z, v[1].z, v[2].z);
+  out.inv_w = PlaneOf(frame, v[0].inv_w, v[1].inv_w, v[2].inv_w);
+  BuildVaryingPlanes(frame, v[0], v[1], v[2], varying_count, out.VaryingPlanes());
   return true;
 }
 
