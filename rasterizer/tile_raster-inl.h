@@ -455,6 +455,29 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
   }
 }
 
+// A triangle whose pixels in the tile (box x0..x1, y0..y1) lie in one 4x4 block, as most diced
+// micro-triangles' do, goes straight to the per-pixel edge tests, without the 16x16 and 4x4
+// classification. Those tests are exact in int32 only where every edge's value at the block's first
+// pixel is below 2^30 (then |E| < 2^30 + 3 * 256 * 2^20 < 2^31 across the block,
+// raster_limits.h): otherwise, or for a larger box, returns false and the caller classifies.
+template <class Functor>
+HWY_INLINE bool ShadeInOneBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
+                                bool large_triangle, int x0, int y0, int x1, int y1) {
+  const int bx = (x0 - job.tile_x0) / 4, by = (y0 - job.tile_y0) / 4;
+  if (t.int32_edges != 7 || bx != (x1 - job.tile_x0) / 4 || by != (y1 - job.tile_y0) / 4) return false;
+  const int px = job.tile_x0 + bx * 4, py = job.tile_y0 + by * 4;
+  BlockEdges be;
+  be.partial = 7;
+  constexpr int64_t kLimit = int64_t{1} << 30;
+  for (int e = 0; e < 3; ++e) {
+    be.e0[e] = EvaluateEdge(t.edges[e], px, py);
+    if (be.e0[e] <= -kLimit || be.e0[e] >= kLimit) return false;
+  }
+  const bool clip = px + 3 > job.tile_x0 + job.tile_w - 1 || py + 3 > job.tile_y0 + job.tile_h - 1;
+  ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
+  return true;
+}
+
 template <class Functor>
 void RasterizeTile(const TileShadeJob& job) {
   const Functor functor(job.params);
@@ -467,6 +490,10 @@ void RasterizeTile(const TileShadeJob& job) {
     const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
     if (x0 > x1 || y0 > y1) continue;
     const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
+    if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1)) {
+      shader.EndTriangle(t);
+      continue;
+    }
     // 16x16 blocks overlapping the bounding box, then their 4x4 blocks.
     for (int by16 = (y0 - job.tile_y0) / kBlockSize; by16 <= (y1 - job.tile_y0) / kBlockSize; ++by16) {
       for (int bx16 = (x0 - job.tile_x0) / kBlockSize; bx16 <= (x1 - job.tile_x0) / kBlockSize; ++bx16) {
