@@ -87,7 +87,7 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
   const size_t triangle_count = triangles.size() / 3;
   submitted_ += triangle_count;
   kept_.resize(triangle_count);
-  const size_t kept = FilterTriangles({fixed_x_.data(), fixed_y_.data(), outcodes_.data(), triangles.data(),
+  const size_t kept = FilterTriangles({fixed_x_.data(), fixed_y_.data(), triangles.data(),
                                        triangle_count, config_.viewport, config_.cull},
                                       kept_.data());
   for (size_t k = 0; k < kept; ++k) {

@@ -28,7 +28,7 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
   using VI = hn::Vec<decltype(di)>;
   using MI = hn::Mask<decltype(di)>;
   const size_t n = hn::Lanes(di);
-  const VI zero = hn::Zero(di), one = hn::Set(di, 1);
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1), unprojected_x = hn::Set(di, kUnprojectedX);
   const VI last_x = hn::Set(di, in.viewport.width - 1), last_y = hn::Set(di, in.viewport.height - 1);
   const VI half = hn::Set(di, 128), round_up = hn::Set(di, 255), small = hn::Set(di, kSmallEdge);
   size_t count = 0, t = 0;
@@ -36,12 +36,10 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     hn::Vec<decltype(du)> ia, ib, ic;
     hn::LoadInterleaved3(du, in.indices + 3 * t, ia, ib, ic);
     const VI a = hn::BitCast(di, ia), b = hn::BitCast(di, ib), c = hn::BitCast(di, ic);
-    const VI codes = hn::Or(hn::Or(hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), a),
-                                   hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), b)),
-                            hn::GatherIndex(di, reinterpret_cast<const int32_t*>(in.outcodes), c));
     const VI x0 = hn::GatherIndex(di, in.x, a), y0 = hn::GatherIndex(di, in.y, a);
     const VI x1 = hn::GatherIndex(di, in.x, b), y1 = hn::GatherIndex(di, in.y, b);
     const VI x2 = hn::GatherIndex(di, in.x, c), y2 = hn::GatherIndex(di, in.y, c);
+    const MI unprojected = hn::Or(hn::Or(hn::Eq(x0, unprojected_x), hn::Eq(x1, unprojected_x)), hn::Eq(x2, unprojected_x));
     const VI dx1 = hn::Sub(x1, x0), dy1 = hn::Sub(y1, y0), dx2 = hn::Sub(x2, x0), dy2 = hn::Sub(y2, y0);
     const VI longest = hn::Max(hn::Max(hn::Abs(dx1), hn::Abs(dy1)), hn::Max(hn::Abs(dx2), hn::Abs(dy2)));
     const MI large = hn::Gt(longest, hn::Sub(small, one));  // Highway 1.0 has no integer Ge
@@ -70,7 +68,7 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     };
     const MI covers = hn::And(hn::And(inside(x0, y0, p1x, p1y), inside(p1x, p1y, p2x, p2y)), inside(p2x, p2y, x0, y0));
     const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(one_pixel), covers));
-    const MI keep = hn::Or(hn::Or(hn::Ne(codes, zero), large), drawable);
+    const MI keep = hn::Or(hn::Or(unprojected, large), drawable);
     // The kept lanes' numbers one bit at a time: about one lane in ten survives on diced patches,
     // and Highway 1.0's AVX2 Compress copied its 1 KB table onto the stack on every call (a quarter
     // of this function's time on Zen 3).

@@ -13,18 +13,22 @@
 
 namespace knurl {
 
+// Marks, in TriangleFilterInput::x, a vertex with a clip outcode (outside a clip plane, or not
+// projectable): one compare instead of a third gather per vertex (gathers are most of the filter's
+// time on AVX2). Projected positions are inside the guard band, far from it.
+constexpr int32_t kUnprojectedX = INT32_MIN;
+
 struct TriangleFilterInput {
-  const int32_t* x;          // per vertex: snapped sub-pixel position (ScreenVertex x, y) ...
-  const int32_t* y;
-  const uint32_t* outcodes;  // ... valid where the outcode is 0 (clip planes, or not projectable)
-  const uint32_t* indices;   // three per triangle
+  const int32_t* x;         // per vertex: snapped sub-pixel position (ScreenVertex x, y), or
+  const int32_t* y;         // kUnprojectedX where the vertex has an outcode
+  const uint32_t* indices;  // three per triangle
   size_t triangle_count;
   Viewport viewport;
   CullMode cull;
 };
 
 // Writes the numbers of the triangles to keep, in order, to `kept` (room for triangle_count) and
-// returns how many: every triangle with a vertex whose outcode is not 0 (the caller clips or
+// returns how many: every triangle with a kUnprojectedX vertex (the caller clips or
 // rejects it), and of the others all but those setup would reject for the reasons above (and the
 // exceptions above kept).
 size_t FilterTriangles(const TriangleFilterInput& in, uint32_t* kept);

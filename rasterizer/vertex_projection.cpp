@@ -29,7 +29,7 @@ void ProjectOne(const ClipVertex& v, const Viewport& viewport, float guard_band,
   if (code == 0 && !ProjectVertex(v, viewport, out.projected[i])) code = not_projectable;
   out.outcodes[i] = code;
   // Projected positions are inside the guard band (|x| < 2^23), so they fit int32.
-  out.fixed_x[i] = code == 0 ? static_cast<int32_t>(out.projected[i].x) : 0;
+  out.fixed_x[i] = code == 0 ? static_cast<int32_t>(out.projected[i].x) : kUnprojectedX;
   out.fixed_y[i] = code == 0 ? static_cast<int32_t>(out.projected[i].y) : 0;
 }
 
@@ -96,7 +96,7 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
     HWY_ALIGN int32_t codes[kMaxLanes], fx[kMaxLanes], fy[kMaxLanes];
     HWY_ALIGN double depth[kMaxLanes], inverse_w[kMaxLanes];
     hn::Store(code, di, codes);
-    hn::Store(hn::IfThenElseZero(drawn, hn::DemoteTo(di, rx)), di, fx);
+    hn::Store(hn::IfThenElse(drawn, hn::DemoteTo(di, rx), hn::Set(di, kUnprojectedX)), di, fx);
     hn::Store(hn::IfThenElseZero(drawn, hn::DemoteTo(di, ry)), di, fy);
     hn::Store(hn::Add(hn::Mul(ndc_z, half), half), dd, depth);
     hn::Store(inv_w, dd, inverse_w);

@@ -71,7 +71,7 @@ TEST_CASE("SIMD vertex projection equals ClipOutcode and ProjectVertex on every 
                  std::memcmp(&got[i].inv_w, &projected[i].inv_w, sizeof(double)) == 0 &&
                  got[i].varyings == vertices[i].varyings.data() && fx[i] == projected[i].x && fy[i] == projected[i].y;
         } else {
-          same = same && fx[i] == 0 && fy[i] == 0;
+          same = same && fx[i] == kUnprojectedX && fy[i] == 0;
         }
         differing += !same;
       }
