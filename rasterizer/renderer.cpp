@@ -160,14 +160,9 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       if (last == chunks.size() && tile_done) tile_done(tile, job.color, job.depth, scratch && scratch->holds_clear);
     };
 
-    auto wave_bytes = [&](size_t wave) {
-      size_t bytes = 0;
-      for (size_t i = wave * wave_size; i < wave_end(wave); ++i) bytes += binner_of(wave, i).ArenaBytes();
-      return bytes;
-    };
-
     // Step s bins wave s while the tiles shade wave s - 1: one parallel loop over both, so a
     // thread that runs out of tiles bins instead of waiting at a barrier between the two.
+    size_t shaded_wave_bytes = 0;  // binned memory of the wave the step shades
     for (size_t step = 0; step <= wave_count; ++step) {
       const bool binning = step < wave_count, shading = step > 0;
       const size_t bin_first = step * wave_size;
@@ -191,13 +186,16 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
           tbb::simple_partitioner());
       edges.Join();
       if (!binning) break;
+      size_t binned_bytes = 0;
       for (size_t i = bin_first; i < wave_end(step); ++i) {
-        stats.submitted_triangles += binner_of(step, i).SubmittedTriangles();
-        stats.set_up_triangles += binner_of(step, i).SetUpTriangles();
+        const Binner& binner = binner_of(step, i);
+        stats.submitted_triangles += binner.SubmittedTriangles();
+        stats.set_up_triangles += binner.SetUpTriangles();
+        binned_bytes += binner.ArenaBytes();
       }
       ++stats.waves;
-      stats.peak_binned_bytes =
-          std::max(stats.peak_binned_bytes, wave_bytes(step) + (shading ? wave_bytes(step - 1) : 0));
+      stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, binned_bytes + shaded_wave_bytes);
+      shaded_wave_bytes = binned_bytes;
     }
     frame_edges.LeaveBody();
   });
