@@ -60,6 +60,10 @@ HWY_INLINE VF LayerCount(VF vz, int min_layers, int max_layers) {
 
 // Steep parallax's linear search from the polygon (depth 0) down, at most max_layers steps:
 // stops at the first sample with ray depth >= d. `depth_at(u, v)` returns d.
+// The probe walks on in every lane, and a lane's state only copies it while the lane is going: so
+// the next sample's address does not wait for this sample's comparison (a chain through the mask
+// would make every step wait for the previous fetch), and the loop's fetches overlap. A going lane
+// takes the same sums in the same order as if it were updated in place, so results are unchanged.
 template <class DepthAt>
 HWY_INLINE SearchState LinearSearch(const DepthAt& depth_at, VF u, VF v, VF vx, VF vy, VF vz,
                                     float scale, int min_layers, int max_layers, MF active) {
@@ -76,15 +80,20 @@ HWY_INLINE SearchState LinearSearch(const DepthAt& depth_at, VF u, VF v, VF vx, 
   s.sampled = depth_at(u, v);
   s.previous = s.sampled;
   s.steps = hn::Set(df, 1.0f);
+  VF probe_u = u, probe_v = v, probe_depth = s.depth;
   MF going = hn::And(active, hn::Lt(s.depth, s.sampled));
   for (int i = 0; i < max_layers && !hn::AllFalse(df, going); ++i) {
+    probe_u = hn::Sub(probe_u, s.du);
+    probe_v = hn::Sub(probe_v, s.dv);
+    probe_depth = hn::Add(probe_depth, s.layer);
+    const VF probed = depth_at(probe_u, probe_v);
     s.previous = hn::IfThenElse(going, s.sampled, s.previous);
-    s.u = hn::IfThenElse(going, hn::Sub(s.u, s.du), s.u);
-    s.v = hn::IfThenElse(going, hn::Sub(s.v, s.dv), s.v);
-    s.sampled = hn::IfThenElse(going, depth_at(s.u, s.v), s.sampled);
-    s.depth = hn::IfThenElse(going, hn::Add(s.depth, s.layer), s.depth);
+    s.u = hn::IfThenElse(going, probe_u, s.u);
+    s.v = hn::IfThenElse(going, probe_v, s.v);
+    s.sampled = hn::IfThenElse(going, probed, s.sampled);
+    s.depth = hn::IfThenElse(going, probe_depth, s.depth);
     s.steps = hn::IfThenElse(going, hn::Add(s.steps, hn::Set(df, 1.0f)), s.steps);
-    going = hn::And(going, hn::Lt(s.depth, s.sampled));
+    going = hn::And(going, hn::Lt(probe_depth, probed));
   }
   return s;
 }

@@ -39,7 +39,7 @@ struct SurfaceFunctor {
   // Depth below the polygon, d in [0, 1], bilinear on the pair of mips chosen for the pixel.
   struct DepthSampler {
     const SurfaceParams& p;
-    MipPair mips;
+    HeightMips mips;
     HWY_INLINE VF operator()(VF u, VF v) const {
       const VF h = SampleHeightTrilinear(p.height, mips, u, v);
       if (p.height_convention == HeightConvention::kDepth) return h;
@@ -64,7 +64,7 @@ struct SurfaceFunctor {
                        kTechnique == Technique::kParallaxLimited, f.u, f.v);
       }
       if constexpr (kSearches) {
-        const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, s.uv))};
+        const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)))};
         SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
                                           p.min_layers, p.max_layers, in.active);
         if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
@@ -199,7 +199,7 @@ struct SurfaceFunctor {
       // as the other searches do, from the exact hit.
       SearchState search;
       search.u = f.u, search.v = f.v, search.depth = f.hit_depth;
-      const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, s.uv))};
+      const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)))};
       f.shadow = SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z, p.height_scale,
                             p.max_layers / 2, true, p.shadow_softness, in.active);
     }
@@ -315,7 +315,7 @@ struct SurfaceFunctor {
   // central differences one level-0 texel apart, s = height scale * bump strength (UV units).
   HWY_INLINE Vec3 BumpNormal(const UvFootprint& uv) const {
     const DF df;
-    const DepthSampler depth_at{p, SelectMips(p.height, LodOf(p.height, uv))};
+    const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, uv)))};
     const float du = 1.0f / p.height.level_widthf[0], dv = 1.0f / p.height.level_heightf[0];
     // depth = 1 - height: the height gradient is minus the depth gradient.
     const VF dh_du = hn::Mul(hn::Sub(depth_at(hn::Sub(uv.u, hn::Set(df, du)), uv.v),

@@ -406,7 +406,7 @@ HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
 // The packed neighbours are those of wrap(x0), wrap(wrap(x0) + 1), which equals wrap(x0 + 1) only
 // for repeat: clamp needs texel 0 twice at x0 = -1 and mirror walks backwards in odd periods, so
 // those gather the four wrapped texels' own R.
-HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
+HWY_INLINE VF SampleHeightBilinear(const TextureView& t, const LevelLanes& level, VF u, VF v) {
   if (t.wrap != WrapMode::kRepeat) {
     const BilinearFootprint f = Footprint(t, level, u, v, true);
     const VF top = Lerp(HeightTexel(t, f.i00), HeightTexel(t, f.i10), f.fx);
@@ -419,11 +419,32 @@ HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
   const VF bottom = Lerp(UnpackChannel(texel, 16), UnpackChannel(texel, 24), f.fx);
   return Lerp(top, bottom, f.fy);
 }
+HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
+  return SampleHeightBilinear(t, LevelsOf(t, level), u, v);
+}
 
-HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
+// A MipPair's levels looked up once, for the searches, which sample one pair of levels many times.
+struct HeightMips {
+  LevelLanes level0, level1;
+  VF blend;
+  bool one_level;  // every lane's blend is 0: level1 is neither looked up nor sampled
+};
+HWY_INLINE HeightMips HeightMipsOf(const TextureView& t, const MipPair& m) {
+  HeightMips h;
+  h.level0 = LevelsOf(t, m.level0);
+  h.blend = m.blend;
+  h.one_level = hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())));  // as in SampleTrilinear
+  h.level1 = h.one_level ? h.level0 : LevelsOf(t, m.level1);
+  return h;
+}
+
+HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const HeightMips& m, VF u, VF v) {
   const VF near = SampleHeightBilinear(t, m.level0, u, v);
-  if (hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) return near;  // as in SampleTrilinear
+  if (m.one_level) return near;
   return Lerp(near, SampleHeightBilinear(t, m.level1, u, v), m.blend);
+}
+HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
+  return SampleHeightTrilinear(t, HeightMipsOf(t, m), u, v);
 }
 
 // Two channels of an RG8 texture (the normal map of --normal-format rg), in [0, 1].
