@@ -1,5 +1,6 @@
 #include "rasterizer/vertex_stage.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -35,14 +36,26 @@ IndexedMeshSource::IndexedMeshSource(std::span<const glm::vec3> positions,
                                   " vertices");
     }
   }
+  chunk_vertices_.resize(ChunkCount());
+  chunk_indices_.resize(indices.size());
+  for (size_t chunk = 0; chunk < chunk_vertices_.size(); ++chunk) {
+    const size_t begin = 3 * chunk * kTrianglesPerChunk;
+    const size_t end = std::min(indices.size(), begin + 3 * kTrianglesPerChunk);
+    const auto [low, high] = std::minmax_element(indices.begin() + begin, indices.begin() + end);
+    chunk_vertices_[chunk] = {*low, *high - *low + 1};
+    for (size_t i = begin; i < end; ++i) chunk_indices_[i] = indices[i] - *low;
+  }
 }
 
 void IndexedMeshSource::Prepare() {
-  clip_positions_.resize(positions_.size());
+  clip_vertices_.resize(positions_.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, positions_.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& range) {
                       for (size_t i = range.begin(); i != range.end(); ++i) {
-                        clip_positions_[i] = mvp_ * glm::vec4(positions_[i], 1.0f);
+                        ClipVertex& v = clip_vertices_[i];
+                        v.clip = mvp_ * glm::vec4(positions_[i], 1.0f);
+                        const float* src = varyings_.data() + i * varying_count_;
+                        std::copy(src, src + varying_count_, v.varyings.begin());
                       }
                     });
 }
@@ -53,18 +66,16 @@ size_t IndexedMeshSource::ChunkCount() const {
 }
 
 void IndexedMeshSource::EmitChunk(size_t chunk, Binner& sink) const {
-  const size_t triangles = indices_.size() / 3;
-  const size_t begin = chunk * kTrianglesPerChunk;
-  const size_t end = std::min(triangles, begin + kTrianglesPerChunk);
-  ClipVertex v[3];
-  for (size_t t = begin; t < end; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t index = indices_[3 * t + k];
-      v[k].clip = clip_positions_[index];
-      const float* src = varyings_.data() + static_cast<size_t>(index) * varying_count_;
-      for (int i = 0; i < varying_count_; ++i) v[k].varyings[i] = src[i];
-    }
-    sink.Add(v[0], v[1], v[2]);
+  const size_t begin = 3 * chunk * kTrianglesPerChunk;
+  const size_t end = std::min(indices_.size(), begin + 3 * kTrianglesPerChunk);
+  const VertexRange range = chunk_vertices_[chunk];
+  if (range.count <= end - begin) {
+    sink.AddIndexed(std::span(clip_vertices_).subspan(range.first, range.count),
+                    std::span(chunk_indices_).subspan(begin, end - begin));
+    return;
+  }
+  for (size_t i = begin; i < end; i += 3) {
+    sink.Add(clip_vertices_[indices_[i]], clip_vertices_[indices_[i + 1]], clip_vertices_[indices_[i + 2]]);
   }
 }
 

@@ -1,6 +1,9 @@
 // Vertex stage: an indexed mesh through a model-view-projection matrix, with per-vertex float
 // varyings supplied by the caller (a technique decides what they mean). Positions are transformed
-// once per frame, in parallel; triangles are then assembled chunk by chunk for the binner.
+// once per frame, in parallel; triangles are then handed to the binner chunk by chunk: as an
+// indexed batch over the vertices the chunk uses (projected once each, filtered in SIMD) where
+// those lie close together in the vertex array, as the usual strip- or grid-ordered mesh has them,
+// and triangle by triangle otherwise.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "rasterizer/clip_vertex.h"
 #include "rasterizer/geometry_source.h"
 
 namespace knurl {
@@ -31,7 +35,15 @@ class IndexedMeshSource final : public GeometrySource {
   int varying_count_;
   std::span<const uint32_t> indices_;
   glm::mat4 mvp_;
-  std::vector<glm::vec4> clip_positions_;
+  // Per chunk, the range of vertices its triangles use, and its indices relative to the range's
+  // first vertex; a chunk is an indexed batch only if the range is at most three vertices per
+  // triangle, so it never projects more vertices than its triangles have corners.
+  struct VertexRange {
+    uint32_t first = 0, count = 0;
+  };
+  std::vector<VertexRange> chunk_vertices_;
+  std::vector<uint32_t> chunk_indices_;
+  std::vector<ClipVertex> clip_vertices_;
 };
 
 }  // namespace knurl
