@@ -37,12 +37,18 @@ struct SurfaceFunctor {
   explicit SurfaceFunctor(const void* params) : p(*static_cast<const SurfaceParams*>(params)) {}
 
   // Depth below the polygon, d in [0, 1], bilinear on the pair of mips chosen for the pixel.
+  // kPowerOfTwoRepeat: the height map is known to wrap by AND (see Footprint); the convention is
+  // copied in, so neither is looked up again at every sample of a search.
+  template <bool kPowerOfTwoRepeat = false>
   struct DepthSampler {
+    DepthSampler(const SurfaceParams& params, const HeightMips& height_mips)
+        : p(params), mips(height_mips), stores_depth(params.height_convention == HeightConvention::kDepth) {}
     const SurfaceParams& p;
     HeightMips mips;
+    bool stores_depth;
     HWY_INLINE VF operator()(VF u, VF v) const {
-      const VF h = SampleHeightTrilinear(p.height, mips, u, v);
-      if (p.height_convention == HeightConvention::kDepth) return h;
+      const VF h = SampleHeightTrilinear<kPowerOfTwoRepeat>(p.height, mips, u, v);
+      if (stores_depth) return h;
       return hn::Sub(hn::Set(DF(), 1.0f), h);
     }
   };
@@ -64,16 +70,11 @@ struct SurfaceFunctor {
                        kTechnique == Technique::kParallaxLimited, f.u, f.v);
       }
       if constexpr (kSearches) {
-        const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)))};
-        SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
-                                          p.min_layers, p.max_layers, in.active);
-        if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
-        if constexpr (kTechnique == Technique::kPom) PomIntersect(search);
-        f.u = search.u, f.v = search.v, f.hit_depth = search.depth;
-        if (p.self_shadow != ShadowMode::kNone) {
-          f.shadow = hn::Mul(f.shadow, SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z,
-                                                  p.height_scale, p.max_layers / 2,
-                                                  p.self_shadow == ShadowMode::kSoft, p.shadow_softness, in.active));
+        const HeightMips mips = HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)));
+        if (p.height.power_of_two_repeat) {
+          Search(DepthSampler<true>(p, mips), in, s, f);
+        } else {
+          Search(DepthSampler<false>(p, mips), in, s, f);
         }
       }
       if constexpr (kExact) {
@@ -183,6 +184,21 @@ struct SurfaceFunctor {
     VF u, v, hit_depth, shadow;
   };
 
+  // steep, relief and POM: the search from the pixel's coordinate, and its self-shadow.
+  template <class DepthAt>
+  HWY_INLINE void Search(const DepthAt& depth_at, const Fragments& in, const Setting& s, Found& f) const {
+    SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
+                                      p.min_layers, p.max_layers, in.active);
+    if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
+    if constexpr (kTechnique == Technique::kPom) PomIntersect(search);
+    f.u = search.u, f.v = search.v, f.hit_depth = search.depth;
+    if (p.self_shadow != ShadowMode::kNone) {
+      f.shadow = hn::Mul(f.shadow, SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z,
+                                              p.height_scale, p.max_layers / 2,
+                                              p.self_shadow == ShadowMode::kSoft, p.shadow_softness, in.active));
+    }
+  }
+
   HWY_INLINE ExactSearchSettings ExactSettings() const {
     return ExactSearchSettings{p.height_scale, p.exact_step_cap, p.max_layers, p.refine_steps};
   }
@@ -199,7 +215,7 @@ struct SurfaceFunctor {
       // as the other searches do, from the exact hit.
       SearchState search;
       search.u = f.u, search.v = f.v, search.depth = f.hit_depth;
-      const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)))};
+      const DepthSampler<> depth_at(p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv))));
       f.shadow = SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z, p.height_scale,
                             p.max_layers / 2, true, p.shadow_softness, in.active);
     }
@@ -315,7 +331,7 @@ struct SurfaceFunctor {
   // central differences one level-0 texel apart, s = height scale * bump strength (UV units).
   HWY_INLINE Vec3 BumpNormal(const UvFootprint& uv) const {
     const DF df;
-    const DepthSampler depth_at{p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, uv)))};
+    const DepthSampler<> depth_at(p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, uv))));
     const float du = 1.0f / p.height.level_widthf[0], dv = 1.0f / p.height.level_heightf[0];
     // depth = 1 - height: the height gradient is minus the depth gradient.
     const VF dh_du = hn::Mul(hn::Sub(depth_at(hn::Sub(uv.u, hn::Set(df, du)), uv.v),

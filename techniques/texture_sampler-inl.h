@@ -96,6 +96,9 @@ struct BilinearFootprint {
   VF fx, fy;              // weights of the +x and +y texels
 };
 
+// kPowerOfTwoRepeat: the caller has checked t.power_of_two_repeat for a loop of samples, so the
+// check per sample compiles away (GCC does not take it out of the search loops by itself).
+template <bool kPowerOfTwoRepeat = false>
 HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l, VF u, VF v, bool need_all) {
   const DF df;
   const DI di;
@@ -110,7 +113,7 @@ HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l
   f.fx = hn::Sub(x, x0);
   f.fy = hn::Sub(y, y0);
   VI xa, ya, xb = hn::Zero(di), yb = hn::Zero(di);
-  if (t.power_of_two_repeat) {
+  if (kPowerOfTwoRepeat || t.power_of_two_repeat) {
     // i mod 2^n = i AND (2^n - 1) for every int32 i, negative ones included. Indices beyond
     // int32 (|u| near the 1e6 limit on big levels) still AND into the level.
     const VI one = hn::Set(di, 1);
@@ -406,14 +409,15 @@ HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
 // The packed neighbours are those of wrap(x0), wrap(wrap(x0) + 1), which equals wrap(x0 + 1) only
 // for repeat: clamp needs texel 0 twice at x0 = -1 and mirror walks backwards in odd periods, so
 // those gather the four wrapped texels' own R.
+template <bool kPowerOfTwoRepeat = false>
 HWY_INLINE VF SampleHeightBilinear(const TextureView& t, const LevelLanes& level, VF u, VF v) {
-  if (t.wrap != WrapMode::kRepeat) {
+  if (!kPowerOfTwoRepeat && t.wrap != WrapMode::kRepeat) {
     const BilinearFootprint f = Footprint(t, level, u, v, true);
     const VF top = Lerp(HeightTexel(t, f.i00), HeightTexel(t, f.i10), f.fx);
     const VF bottom = Lerp(HeightTexel(t, f.i01), HeightTexel(t, f.i11), f.fx);
     return Lerp(top, bottom, f.fy);
   }
-  const BilinearFootprint f = Footprint(t, level, u, v, false);
+  const BilinearFootprint f = Footprint<kPowerOfTwoRepeat>(t, level, u, v, false);
   const VU texel = GatherTexels(t.texels, f.i00);
   const VF top = Lerp(UnpackChannel(texel, 0), UnpackChannel(texel, 8), f.fx);
   const VF bottom = Lerp(UnpackChannel(texel, 16), UnpackChannel(texel, 24), f.fx);
@@ -438,10 +442,11 @@ HWY_INLINE HeightMips HeightMipsOf(const TextureView& t, const MipPair& m) {
   return h;
 }
 
+template <bool kPowerOfTwoRepeat = false>
 HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const HeightMips& m, VF u, VF v) {
-  const VF near = SampleHeightBilinear(t, m.level0, u, v);
+  const VF near = SampleHeightBilinear<kPowerOfTwoRepeat>(t, m.level0, u, v);
   if (m.one_level) return near;
-  return Lerp(near, SampleHeightBilinear(t, m.level1, u, v), m.blend);
+  return Lerp(near, SampleHeightBilinear<kPowerOfTwoRepeat>(t, m.level1, u, v), m.blend);
 }
 HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
   return SampleHeightTrilinear(t, HeightMipsOf(t, m), u, v);
