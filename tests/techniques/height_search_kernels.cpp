@@ -164,12 +164,14 @@ std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView& pa
 }
 
 std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<int>& levels,
-                                  const std::vector<glm::vec2>& uv) {
+                                  const std::vector<glm::vec2>& uv, bool power_of_two_repeat_known) {
   const DF df;
   std::vector<float> out(uv.size());
   for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
-    const VF h =
-        kn::SampleHeightBilinear(texture, LoadLevels(levels, i), LoadU(uv, i), LoadV(uv, i));
+    const VI level = LoadLevels(levels, i);
+    const VF h = power_of_two_repeat_known
+                     ? kn::SampleHeightBilinear<true>(texture, kn::LevelsOf(texture, level), LoadU(uv, i), LoadV(uv, i))
+                     : kn::SampleHeightBilinear(texture, level, LoadU(uv, i), LoadV(uv, i));
     StoreLanes(h, i, out, [](float& o, float x) { o = x; });
   }
   return out;
@@ -224,7 +226,7 @@ std::vector<glm::vec4> Trilinear(const TextureView&, const std::vector<glm::vec2
   return {};
 }
 std::vector<float> HeightBilinear(const TextureView&, const std::vector<int>&,
-                                  const std::vector<glm::vec2>&) {
+                                  const std::vector<glm::vec2>&, bool) {
   return {};
 }
 std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::vec2>&,
@@ -300,8 +302,8 @@ std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const Textur
 }
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,
-                                           const std::vector<glm::vec2>& uv) {
-  return HWY_DYNAMIC_DISPATCH(HeightBilinear)(texture, levels, uv);
+                                           const std::vector<glm::vec2>& uv, bool power_of_two_repeat_known) {
+  return HWY_DYNAMIC_DISPATCH(HeightBilinear)(texture, levels, uv, power_of_two_repeat_known);
 }
 std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv,
                               const TextureView& sized_like) {

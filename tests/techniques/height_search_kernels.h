@@ -75,10 +75,11 @@ std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const Textur
                                                                     const std::vector<glm::vec2>& uv,
                                                                     const std::vector<float>& lods);
 
-// SampleHeightBilinear (a PackedTexture of Layout::kHeightFootprint) at uv[i] on levels[i].
+// SampleHeightBilinear (a PackedTexture of Layout::kHeightFootprint) at uv[i] on levels[i]; with
+// power_of_two_repeat_known, its instantiation for a map the caller knows to wrap by AND.
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,
-                                           const std::vector<glm::vec2>& uv);
+                                           const std::vector<glm::vec2>& uv, bool power_of_two_repeat_known = false);
 
 // SampleAnisotropic at uv[i] with the uv derivatives ddx[i], ddy[i] and at most max_aniso samples.
 std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,

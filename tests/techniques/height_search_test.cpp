@@ -779,6 +779,25 @@ TEST_CASE("the LOD matches the analytic footprint: 4 texels per pixel is exactly
   });
 }
 
+TEST_CASE("the height sampler that knows its map wraps by AND equals the one that checks",
+          "[height_search][sampler]") {
+  // The searches pick the compile-time instantiation once per batch for power-of-two repeat maps;
+  // it must give the same heights bit for bit, on coordinates far outside [0, 1) too.
+  ForEachTarget([&] {
+    const Texture texture = RandomTexture(41, WrapMode::kRepeat, ColorSpace::kLinear);
+    const PackedTexture packed(texture, PackedTexture::Layout::kHeightFootprint);
+    REQUIRE(packed.View().power_of_two_repeat);
+    SamplePoints p = RandomSamplePoints(1000, 42, static_cast<int>(texture.levels.size()));
+    for (size_t i = 0; i < p.uv.size(); i += 3) p.uv[i] = p.uv[i] * 700.0f - glm::vec2(350.0f);
+    const std::vector<float> checked = RunSampleHeightBilinear(packed.View(), p.levels, p.uv, false);
+    const std::vector<float> known = RunSampleHeightBilinear(packed.View(), p.levels, p.uv, true);
+    REQUIRE(known.size() == checked.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < known.size(); ++i) differing += known[i] != checked[i] ? 1 : 0;
+    CHECK(differing == 0);
+  });
+}
+
 TEST_CASE("SampleHeightBilinear on the 2x2 footprint layout equals the reference's bilinear red",
           "[height_search][sampler]") {
   ForEachTarget([&] {
