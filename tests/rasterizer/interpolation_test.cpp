@@ -17,18 +17,6 @@
 #include "tests/rasterizer/test_functors.h"
 
 namespace knurl::test {
-namespace {
-
-FrameBuffer RenderVaryings(GeometrySource& source, int w, int h, CullMode cull = CullMode::kNone, int threads = 2) {
-  FrameBuffer frame(w, h);
-  DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
-  draw.state.cull = cull;
-  Renderer renderer(threads);
-  renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
-  return frame;
-}
-
-}  // namespace
 
 TEST_CASE("varyings on a slanted floor quad are perspective-correct", "[interpolation]") {
   const int w = 320, h = 240;

@@ -62,15 +62,6 @@ class JitteredGridSource final : public GeometrySource {
   int n_, width_, height_;
 };
 
-FrameBuffer RenderVaryingsOf(GeometrySource& source, int w, int h, int threads = 2) {
-  FrameBuffer frame(w, h);
-  DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
-  draw.state.cull = CullMode::kNone;
-  Renderer renderer(threads);
-  renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
-  return frame;
-}
-
 // Whether the ray through NDC point (nx, ny) meets clip-space triangle `t` at a visible point:
 // the point sum b_i t_i with barycentrics b_i >= 0 that projects to (nx, ny), i.e.
 // sum b_i (x_i - nx w_i) = 0, sum b_i (y_i - ny w_i) = 0, sum b_i = 1, has w > 0 and
@@ -146,7 +137,7 @@ TEST_CASE("a million tiny shared-edge triangles cover their square exactly once,
     Renderer renderer(2);
     renderer.RenderFrame(frame, glm::vec4(0.0f), {&draw, 1});
   }
-  const FrameBuffer frame = RenderVaryingsOf(grid, w, h);
+  const FrameBuffer frame = RenderVaryings(grid, w, h);
   int wrong_count = 0, wrong_varying = 0, inside_count = 0;
   double worst = 0;
   for (int y = 0; y < h; ++y) {

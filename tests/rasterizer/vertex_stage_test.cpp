@@ -9,7 +9,6 @@
 
 #include "rasterizer/vertex_stage.h"
 #include "tests/rasterizer/raster_test_util.h"
-#include "tests/rasterizer/test_functors.h"
 
 namespace knurl::test {
 namespace {
@@ -59,12 +58,7 @@ GridMesh Spread(const GridMesh& mesh, uint32_t spread) {
 
 FrameBuffer Render(const GridMesh& mesh, const glm::mat4& view_projection, int w, int h) {
   IndexedMeshSource source(mesh.positions, mesh.varyings, 4, mesh.indices, view_projection);
-  FrameBuffer frame(w, h);
-  DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
-  draw.state.cull = CullMode::kBack;
-  Renderer renderer(2);
-  renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
-  return frame;
+  return RenderVaryings(source, w, h, CullMode::kBack);
 }
 
 }  // namespace
