@@ -99,22 +99,47 @@ HWY_INLINE SearchState LinearSearch(const DepthAt& depth_at, VF u, VF v, VF vx, 
 }
 
 // Relief mapping's binary refinement between the last two layers (bench-spec 5, R): `steps` halvings.
-template <class DepthAt>
-HWY_INLINE void ReliefRefine(const DepthAt& depth_at, SearchState& s, int steps) {
+// A halving's step sizes, and one halving: sample, then move half a step deeper or back up.
+struct Halving {
+  VF du, dv, layer;
+};
+HWY_INLINE Halving StartRefine(SearchState& s) {
   const DF df;
   const VF half = hn::Set(df, 0.5f);
-  VF du = hn::Mul(s.du, half), dv = hn::Mul(s.dv, half), layer = hn::Mul(s.layer, half);
-  s.u = hn::Add(s.u, du), s.v = hn::Add(s.v, dv), s.depth = hn::Sub(s.depth, layer);
+  Halving h{hn::Mul(s.du, half), hn::Mul(s.dv, half), hn::Mul(s.layer, half)};
+  s.u = hn::Add(s.u, h.du), s.v = hn::Add(s.v, h.dv), s.depth = hn::Sub(s.depth, h.layer);
+  return h;
+}
+template <class DepthAt>
+HWY_INLINE void RefineOnce(const DepthAt& depth_at, SearchState& s, Halving& h) {
+  const DF df;
+  const VF half = hn::Set(df, 0.5f);
+  const VF d = depth_at(s.u, s.v);
+  h.du = hn::Mul(h.du, half), h.dv = hn::Mul(h.dv, half), h.layer = hn::Mul(h.layer, half);
+  const MF above = hn::Lt(s.depth, d);  // still above the surface: go deeper
+  s.u = hn::IfThenElse(above, hn::Sub(s.u, h.du), hn::Add(s.u, h.du));
+  s.v = hn::IfThenElse(above, hn::Sub(s.v, h.dv), hn::Add(s.v, h.dv));
+  s.depth = hn::IfThenElse(above, hn::Add(s.depth, h.layer), hn::Sub(s.depth, h.layer));
+  s.sampled = d;
+}
+template <class DepthAt>
+HWY_INLINE void ReliefRefine(const DepthAt& depth_at, SearchState& s, int steps) {
+  Halving h = StartRefine(s);
+  for (int i = 0; i < steps; ++i) RefineOnce(depth_at, s, h);
+  s.steps = hn::Add(s.steps, hn::Set(DF(), static_cast<float>(steps)));
+}
+// ReliefRefine of N searches, halving them in turn: each search's halvings are one chain of
+// dependent fetches (where to sample next waits for the last sample), so alone it leaves the core
+// waiting; in turn, one search's fetch is in flight while the others compute. Every search gets
+// the operations ReliefRefine would give it.
+template <size_t N, class DepthAt>
+HWY_INLINE void ReliefRefineInTurn(const DepthAt (&depth_at)[N], SearchState (&s)[N], int steps) {
+  Halving h[N];
+  for (size_t k = 0; k < N; ++k) h[k] = StartRefine(s[k]);
   for (int i = 0; i < steps; ++i) {
-    const VF d = depth_at(s.u, s.v);
-    du = hn::Mul(du, half), dv = hn::Mul(dv, half), layer = hn::Mul(layer, half);
-    const MF above = hn::Lt(s.depth, d);  // still above the surface: go deeper
-    s.u = hn::IfThenElse(above, hn::Sub(s.u, du), hn::Add(s.u, du));
-    s.v = hn::IfThenElse(above, hn::Sub(s.v, dv), hn::Add(s.v, dv));
-    s.depth = hn::IfThenElse(above, hn::Add(s.depth, layer), hn::Sub(s.depth, layer));
-    s.sampled = d;
+    for (size_t k = 0; k < N; ++k) RefineOnce(depth_at[k], s[k], h[k]);
   }
-  s.steps = hn::Add(s.steps, hn::Set(df, static_cast<float>(steps)));
+  for (size_t k = 0; k < N; ++k) s[k].steps = hn::Add(s[k].steps, hn::Set(DF(), static_cast<float>(steps)));
 }
 
 // POM: the ray and the height profile are straight between the last two samples; their crossing

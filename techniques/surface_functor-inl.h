@@ -9,6 +9,8 @@
 #define KNURL_TECHNIQUES_SURFACE_FUNCTOR_INL_H_
 #endif
 
+#include <utility>
+
 #include <hwy/highway.h>
 
 #include "rasterizer/tile_raster-inl.h"
@@ -52,7 +54,6 @@ struct SurfaceFunctor {
       return hn::Sub(hn::Set(DF(), 1.0f), h);
     }
   };
-
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
@@ -69,14 +70,7 @@ struct SurfaceFunctor {
         ParallaxOffset(h, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale, p.height_bias,
                        kTechnique == Technique::kParallaxLimited, f.u, f.v);
       }
-      if constexpr (kSearches) {
-        const HeightMips mips = HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, s.uv)));
-        if (p.height.power_of_two_repeat) {
-          Search(DepthSampler<true>(p, mips), in, s, f);
-        } else {
-          Search(DepthSampler<false>(p, mips), in, s, f);
-        }
-      }
+      if constexpr (kSearches) Search(in, s, SelectMips(p.height, LodOf(p.height, s.uv)), f);
       if constexpr (kExact) {
         const ExactSearchSettings exact = ExactSettings();
         const ExactViewRay rays[1] = {
@@ -112,9 +106,16 @@ struct SurfaceFunctor {
   // one sample fills the core's reordering window before the next batch's sample).
   // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two. Grouping the
   // batches of small triangles (bench-sphere) cost more than it gained there, so only relief-exact
-  // groups those (tile_raster-inl.h, kGroupAllBatches).
-  static constexpr size_t kGroupBatches = kExact ? kExactGroup : kTechnique == Technique::kTexture ? 4 : 1;
-  static constexpr bool kGroupAllBatches = kExact;
+  // and relief group those (tile_raster-inl.h, kGroupAllBatches).
+  // relief's refinement is one chain of dependent fetches per batch, so four batches refine in
+  // turn (ReliefRefineInTurn): bench-wall relief 0.93x, bench-sphere 0.96x at 2 threads; two in
+  // turn gave 0.93x and 0.97x.
+  static constexpr size_t kReliefGroup = 4;
+  static constexpr size_t kGroupBatches = kExact                                ? kExactGroup
+                                          : kTechnique == Technique::kTexture ? 4
+                                          : kTechnique == Technique::kRelief  ? kReliefGroup
+                                                                               : 1;
+  static constexpr bool kGroupAllBatches = kExact || kTechnique == Technique::kRelief;
 
   void ShadeGroup(FragmentBatch* batches, size_t count) const {
     if (count == 1) {
@@ -127,6 +128,8 @@ struct SurfaceFunctor {
       for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives(batches[i].in, p.albedo);
       for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
       for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i].in, uv[i], albedo[i], batches[i].out);
+    } else if constexpr (kTechnique == Technique::kRelief) {
+      ShadeReliefGroup(batches, count);
     } else {
       ShadeExactGroup(batches, count);
     }
@@ -184,13 +187,64 @@ struct SurfaceFunctor {
     VF u, v, hit_depth, shadow;
   };
 
-  // steep, relief and POM: the search from the pixel's coordinate, and its self-shadow.
+  // A group of kReliefGroup relief batches (a shorter one goes batch by batch): searched one after
+  // the other, then refined in turn.
+  void ShadeReliefGroup(FragmentBatch* batches, size_t count) const {
+    Setting settings[kReliefGroup];
+    MipPair pairs[kReliefGroup];
+    Found found[kReliefGroup];
+    for (size_t i = 0; i < count; ++i) {
+      const Setting& s = settings[i] = Look(batches[i].in);
+      pairs[i] = SelectMips(p.height, LodOf(p.height, s.uv));
+      found[i] = Found{s.uv.u, s.uv.v, hn::Zero(DF()), s.light_sample.falloff};
+    }
+    const auto in_turn = std::make_index_sequence<kReliefGroup>();
+    if (count < kReliefGroup) {
+      for (size_t i = 0; i < count; ++i) Search(batches[i].in, settings[i], pairs[i], found[i]);
+    } else if (p.height.power_of_two_repeat) {
+      SearchInTurn<true>(in_turn, pairs, batches, settings, found);
+    } else {
+      SearchInTurn<false>(in_turn, pairs, batches, settings, found);
+    }
+    for (size_t i = 0; i < count; ++i) Shade(batches[i].in, settings[i], found[i], batches[i].out);
+  }
+  template <bool kPowerOfTwoRepeat, size_t... kBatch>
+  HWY_INLINE void SearchInTurn(std::index_sequence<kBatch...>, const MipPair (&pairs)[kReliefGroup],
+                               FragmentBatch* batches, const Setting* settings, Found* found) const {
+    const DepthSampler<kPowerOfTwoRepeat> depth_at[kReliefGroup] = {
+        DepthSampler<kPowerOfTwoRepeat>(p, HeightMipsOf(p.height, pairs[kBatch]))...};
+    SearchState searches[kReliefGroup];
+    for (size_t i = 0; i < kReliefGroup; ++i) {
+      const Setting& s = settings[i];
+      searches[i] = LinearSearch(depth_at[i], found[i].u, found[i].v, s.view_t.x, s.view_t.y, s.view_t.z,
+                                 p.height_scale, p.min_layers, p.max_layers, batches[i].in.active);
+    }
+    ReliefRefineInTurn(depth_at, searches, p.refine_steps);
+    for (size_t i = 0; i < kReliefGroup; ++i) TakeHit(depth_at[i], batches[i].in, settings[i], searches[i], found[i]);
+  }
+
+  // steep, relief and POM from the pixel's coordinate on the height map's levels `pair`.
+  HWY_INLINE void Search(const Fragments& in, const Setting& s, const MipPair& pair, Found& f) const {
+    const HeightMips mips = HeightMipsOf(p.height, pair);
+    if (p.height.power_of_two_repeat) {
+      Search(DepthSampler<true>(p, mips), in, s, f);
+    } else {
+      Search(DepthSampler<false>(p, mips), in, s, f);
+    }
+  }
   template <class DepthAt>
   HWY_INLINE void Search(const DepthAt& depth_at, const Fragments& in, const Setting& s, Found& f) const {
     SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
                                       p.min_layers, p.max_layers, in.active);
     if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
     if constexpr (kTechnique == Technique::kPom) PomIntersect(search);
+    TakeHit(depth_at, in, s, search, f);
+  }
+
+  // The search's hit, and its self-shadow.
+  template <class DepthAt>
+  HWY_INLINE void TakeHit(const DepthAt& depth_at, const Fragments& in, const Setting& s, const SearchState& search,
+                          Found& f) const {
     f.u = search.u, f.v = search.v, f.hit_depth = search.depth;
     if (p.self_shadow != ShadowMode::kNone) {
       f.shadow = hn::Mul(f.shadow, SelfShadow(depth_at, search, s.light_t.x, s.light_t.y, s.light_t.z,

@@ -68,19 +68,36 @@ HWY_INLINE RayLanes LoadRays(const std::vector<ViewRay>& rays, size_t first) {
 std::vector<SearchHit> Search(const DepthField& field, const SearchConfig& config,
                               const std::vector<ViewRay>& rays) {
   const DF df;
+  const size_t lanes = hn::Lanes(df);
   const AnalyticDepth depth_at{field};
-  const MF all = hn::FirstN(df, hn::Lanes(df));
+  const MF all = hn::FirstN(df, lanes);
   std::vector<SearchHit> hits(rays.size());
-  for (size_t i = 0; i < rays.size(); i += hn::Lanes(df)) {
-    const RayLanes r = LoadRays(rays, i);
-    kn::SearchState s = kn::LinearSearch(depth_at, r.u, r.v, r.vx, r.vy, r.vz, config.scale,
-                                         config.min_layers, config.max_layers, all);
+  const auto linear = [&](size_t first) {
+    const RayLanes r = LoadRays(rays, first);
+    return kn::LinearSearch(depth_at, r.u, r.v, r.vx, r.vy, r.vz, config.scale, config.min_layers,
+                            config.max_layers, all);
+  };
+  const auto store = [&](const kn::SearchState& s, size_t first) {
+    StoreLanes(s.u, first, hits, [](SearchHit& h, float x) { h.u = x; });
+    StoreLanes(s.v, first, hits, [](SearchHit& h, float x) { h.v = x; });
+    StoreLanes(s.depth, first, hits, [](SearchHit& h, float x) { h.depth = x; });
+    StoreLanes(s.steps, first, hits, [](SearchHit& h, float x) { h.steps = x; });
+  };
+  constexpr size_t kInTurn = 3;
+  size_t i = 0;
+  if (config.kind == SearchKind::kRelief && config.refine_in_turn) {
+    const AnalyticDepth depths[kInTurn] = {depth_at, depth_at, depth_at};
+    for (; i + kInTurn * lanes <= rays.size(); i += kInTurn * lanes) {
+      kn::SearchState s[kInTurn] = {linear(i), linear(i + lanes), linear(i + 2 * lanes)};
+      kn::ReliefRefineInTurn(depths, s, config.refine_steps);
+      for (size_t k = 0; k < kInTurn; ++k) store(s[k], i + k * lanes);
+    }
+  }
+  for (; i < rays.size(); i += lanes) {
+    kn::SearchState s = linear(i);
     if (config.kind == SearchKind::kRelief) kn::ReliefRefine(depth_at, s, config.refine_steps);
     if (config.kind == SearchKind::kPom) kn::PomIntersect(s);
-    StoreLanes(s.u, i, hits, [](SearchHit& h, float x) { h.u = x; });
-    StoreLanes(s.v, i, hits, [](SearchHit& h, float x) { h.v = x; });
-    StoreLanes(s.depth, i, hits, [](SearchHit& h, float x) { h.depth = x; });
-    StoreLanes(s.steps, i, hits, [](SearchHit& h, float x) { h.steps = x; });
+    store(s, i);
   }
   return hits;
 }

@@ -35,6 +35,9 @@ struct SearchConfig {
   float scale = 0.1f;  // height scale: UV travel per unit of depth at v.z = 1
   int min_layers = 8, max_layers = 32;
   int refine_steps = 0;  // relief's binary steps
+  // relief: refine three consecutive batches of rays in turn (ReliefRefineInTurn; the rays left
+  // over one by one), as the functor refines its groups, instead of each batch alone.
+  bool refine_in_turn = false;
 };
 
 // A ray entering the surface at (u, v) on the polygon, seen from the tangent-space view vector

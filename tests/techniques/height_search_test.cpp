@@ -187,6 +187,33 @@ SearchConfig Config(SearchKind kind, int min_layers, int max_layers, int refine_
 
 }  // namespace
 
+TEST_CASE("relief refined in turn, three batches at a time, equals each batch refined alone",
+          "[height_search]") {
+  // The relief functor refines its groups of batches in turn (ReliefRefineInTurn); every ray must
+  // end where ReliefRefine alone takes it, bit for bit. 100 rays: three batches in turn and the
+  // rest alone on every target's lane count.
+  const std::vector<ViewRay> rays = RandomRays(100, 12, 0.2f);
+  ForEachTarget([&] {
+    for (const NamedField& f : {kRamp, kStep, kSinusoid}) {
+      INFO(f.name);
+      SearchConfig config = Config(SearchKind::kRelief, 8, 32, 6);
+      const std::vector<SearchHit> alone = RunSearch(f.field, config, rays);
+      config.refine_in_turn = true;
+      const std::vector<SearchHit> in_turn = RunSearch(f.field, config, rays);
+      REQUIRE(in_turn.size() == alone.size());
+      size_t differing = 0, moved = 0;
+      for (size_t i = 0; i < rays.size(); ++i) {
+        const SearchHit& a = alone[i];
+        const SearchHit& b = in_turn[i];
+        differing += a.u != b.u || a.v != b.v || a.depth != b.depth || a.steps != b.steps ? 1 : 0;
+        moved += a.u != rays[i].u ? 1 : 0;
+      }
+      CHECK(moved > rays.size() / 2);  // the searches went somewhere
+      CHECK(differing == 0);
+    }
+  });
+}
+
 TEST_CASE("steep, relief and pom stay within their layer bounds of the exact hit",
           "[height_search]") {
   const std::vector<ViewRay> rays = RandomRays(256, 11, 0.3f);
