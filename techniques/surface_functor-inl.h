@@ -54,6 +54,7 @@ struct SurfaceFunctor {
       return hn::Sub(hn::Set(DF(), 1.0f), h);
     }
   };
+
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
