@@ -63,7 +63,7 @@ struct SurfaceFunctor {
       return;
     } else {
       const Setting s = Look(in);
-      Found f{s.uv.u, s.uv.v, hn::Zero(df), s.light_sample.falloff};
+      Found f = Unmoved(s);
       if constexpr (kOffsets) {
         const MipPair mips = SelectMips(p.height, LodOf(p.height, s.uv));
         VF h = SampleHeightTrilinear(p.height, mips, f.u, f.v);
@@ -187,6 +187,10 @@ struct SurfaceFunctor {
   struct Found {
     VF u, v, hit_depth, shadow;
   };
+  // Before any technique moves it: the pixel's own coordinate, lit as far as the light reaches.
+  static HWY_INLINE Found Unmoved(const Setting& s) {
+    return Found{s.uv.u, s.uv.v, hn::Zero(DF()), s.light_sample.falloff};
+  }
 
   // A group of kReliefGroup relief batches (a shorter one goes batch by batch): searched one after
   // the other, then refined in turn.
@@ -197,7 +201,7 @@ struct SurfaceFunctor {
     for (size_t i = 0; i < count; ++i) {
       const Setting& s = settings[i] = Look(batches[i].in);
       pairs[i] = SelectMips(p.height, LodOf(p.height, s.uv));
-      found[i] = Found{s.uv.u, s.uv.v, hn::Zero(DF()), s.light_sample.falloff};
+      found[i] = Unmoved(s);
     }
     const auto in_turn = std::make_index_sequence<kReliefGroup>();
     if (count < kReliefGroup) {
@@ -215,11 +219,7 @@ struct SurfaceFunctor {
     const DepthSampler<kPowerOfTwoRepeat> depth_at[kReliefGroup] = {
         DepthSampler<kPowerOfTwoRepeat>(p, HeightMipsOf(p.height, pairs[kBatch]))...};
     SearchState searches[kReliefGroup];
-    for (size_t i = 0; i < kReliefGroup; ++i) {
-      const Setting& s = settings[i];
-      searches[i] = LinearSearch(depth_at[i], found[i].u, found[i].v, s.view_t.x, s.view_t.y, s.view_t.z,
-                                 p.height_scale, p.min_layers, p.max_layers, batches[i].in.active);
-    }
+    for (size_t i = 0; i < kReliefGroup; ++i) searches[i] = Linear(depth_at[i], batches[i].in, settings[i], found[i]);
     ReliefRefineInTurn(depth_at, searches, p.refine_steps);
     for (size_t i = 0; i < kReliefGroup; ++i) TakeHit(depth_at[i], batches[i].in, settings[i], searches[i], found[i]);
   }
@@ -235,11 +235,17 @@ struct SurfaceFunctor {
   }
   template <class DepthAt>
   HWY_INLINE void Search(const DepthAt& depth_at, const Fragments& in, const Setting& s, Found& f) const {
-    SearchState search = LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale,
-                                      p.min_layers, p.max_layers, in.active);
+    SearchState search = Linear(depth_at, in, s, f);
     if constexpr (kTechnique == Technique::kRelief) ReliefRefine(depth_at, search, p.refine_steps);
     if constexpr (kTechnique == Technique::kPom) PomIntersect(search);
     TakeHit(depth_at, in, s, search, f);
+  }
+
+  // The linear search from f's coordinate along the view ray.
+  template <class DepthAt>
+  HWY_INLINE SearchState Linear(const DepthAt& depth_at, const Fragments& in, const Setting& s, const Found& f) const {
+    return LinearSearch(depth_at, f.u, f.v, s.view_t.x, s.view_t.y, s.view_t.z, p.height_scale, p.min_layers,
+                        p.max_layers, in.active);
   }
 
   // The search's hit, and its self-shadow.
