@@ -88,7 +88,8 @@ std::vector<SearchHit> Search(const DepthField& field, const SearchConfig& confi
   if (config.kind == SearchKind::kRelief && config.refine_in_turn) {
     const AnalyticDepth depths[kInTurn] = {depth_at, depth_at, depth_at};
     for (; i + kInTurn * lanes <= rays.size(); i += kInTurn * lanes) {
-      kn::SearchState s[kInTurn] = {linear(i), linear(i + lanes), linear(i + 2 * lanes)};
+      kn::SearchState s[kInTurn];
+      for (size_t k = 0; k < kInTurn; ++k) s[k] = linear(i + k * lanes);
       kn::ReliefRefineInTurn(depths, s, config.refine_steps);
       for (size_t k = 0; k < kInTurn; ++k) store(s[k], i + k * lanes);
     }
