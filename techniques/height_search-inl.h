@@ -6,7 +6,9 @@
 //   PomIntersect     parallax occlusion (Tatarchuk 2006): intersect the last two samples' segments.
 // Depth convention: d(uv) in [0,1] is the depth below the polygon (the polygon is the relief's top).
 // The search walks along -Vt.xy, the view ray entering the surface. Lanes that have found their
-// layer stop updating (masked), and the loop ends once every lane has.
+// layer stop updating (masked), and the loop ends once every lane has. Every coordinate handed to
+// depth_at is finite and below a few million: the start and the steps go through the samplers'
+// BoundedCoordinate once, and a search takes at most its layer count of steps.
 #if defined(KNURL_TECHNIQUES_HEIGHT_SEARCH_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_TECHNIQUES_HEIGHT_SEARCH_INL_H_
 #undef KNURL_TECHNIQUES_HEIGHT_SEARCH_INL_H_
@@ -17,6 +19,7 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
+#include "techniques/texel_gather-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
@@ -72,9 +75,10 @@ HWY_INLINE SearchState LinearSearch(const DepthAt& depth_at, VF u, VF v, VF vx, 
   const VF inv_layers = hn::Div(hn::Set(df, 1.0f), layers);
   const VF travel = hn::Mul(hn::Div(hn::Set(df, scale), hn::Max(vz, hn::Set(df, kMinViewZ))), inv_layers);
   SearchState s;
+  u = BoundedCoordinate(u), v = BoundedCoordinate(v);
   s.u = u, s.v = v;
-  s.du = hn::Mul(vx, travel);
-  s.dv = hn::Mul(vy, travel);
+  s.du = BoundedCoordinate(hn::Mul(vx, travel));
+  s.dv = BoundedCoordinate(hn::Mul(vy, travel));
   s.layer = inv_layers;
   s.depth = hn::Zero(df);
   s.sampled = depth_at(u, v);
@@ -169,8 +173,8 @@ HWY_INLINE VF SelfShadow(const DepthAt& depth_at, const SearchState& hit, VF lx,
   const VF inv_layers = hn::Set(df, 1.0f / static_cast<float>(layers));
   const VF layer = hn::Mul(hit.depth, inv_layers);  // climb from the hit depth to the top
   const VF travel = hn::Mul(hn::Div(hn::Set(df, scale), hn::Max(lz, hn::Set(df, kMinViewZ))), layer);
-  const VF du = hn::Mul(lx, travel), dv = hn::Mul(ly, travel);
-  VF u = hit.u, v = hit.v, depth = hit.depth;
+  const VF du = BoundedCoordinate(hn::Mul(lx, travel)), dv = BoundedCoordinate(hn::Mul(ly, travel));
+  VF u = BoundedCoordinate(hit.u), v = BoundedCoordinate(hit.v), depth = hit.depth;
   VF occlusion = hn::Zero(df);
   MF going = hn::And(active, hn::And(facing, hn::Gt(hit.depth, hn::Zero(df))));
   for (int i = 1; i <= layers && !hn::AllFalse(df, going); ++i) {

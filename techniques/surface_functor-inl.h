@@ -40,7 +40,9 @@ struct SurfaceFunctor {
 
   // Depth below the polygon, d in [0, 1], bilinear on the pair of mips chosen for the pixel.
   // kPowerOfTwoRepeat: the height map is known to wrap by AND (see Footprint); the convention is
-  // copied in, so neither is looked up again at every sample of a search.
+  // copied in, so neither is looked up again at every sample of a search. Only the searches of
+  // height_search-inl.h call it, and they keep their coordinates bounded (BoundedCoordinate on
+  // their start and steps), so the samples do not bound them again.
   template <bool kPowerOfTwoRepeat = false>
   struct DepthSampler {
     DepthSampler(const SurfaceParams& params, const HeightMips& height_mips)
@@ -49,9 +51,10 @@ struct SurfaceFunctor {
     HeightMips mips;
     bool stores_depth;
     HWY_INLINE VF operator()(VF u, VF v) const {
-      const VF h = SampleHeightTrilinear<kPowerOfTwoRepeat>(p.height, mips, u, v);
-      if (stores_depth) return h;
-      return hn::Sub(hn::Set(DF(), 1.0f), h);
+      const DF df;
+      const VF bytes = HeightBytesTrilinear<kPowerOfTwoRepeat, true>(p.height, mips, u, v);
+      if (stores_depth) return hn::Mul(bytes, hn::Set(df, kPerByte));
+      return hn::NegMulAdd(bytes, hn::Set(df, kPerByte), hn::Set(df, 1.0f));  // 1 - height
     }
   };
 

@@ -1,10 +1,10 @@
 // Texel gathers for the samplers (one 32-bit texel per lane, one 64-bit texel pair per lane of a
-// half vector, or a footprint row's two adjacent texels), and the float-to-index conversions
-// before them. AVX-512 and SSE4 use Highway's gathers. On AVX2 the lanes are loaded one by one
-// and assembled: AMD Zen's vpgatherdd ymm is microcoded (39 micro-ops, 28 cycles of latency on Zen
-// 3, against 8 loads and 8 inserts here), and a trilinear sample's eight gathers alone overflow
-// the core's reorder buffer, so no two samples' fetches overlap. Results are the same bits either
-// way; the sampler tests run on every target.
+// half vector, or a footprint row's two adjacent texels), and the coordinate bound and
+// float-to-index conversions before them. AVX-512 and SSE4 use Highway's gathers. On AVX2 the
+// lanes are loaded one by one and assembled: AMD Zen's vpgatherdd ymm is microcoded (39
+// micro-ops, 28 cycles of latency on Zen 3, against 8 loads and 8 inserts here), and a trilinear
+// sample's eight gathers alone overflow the core's reorder buffer, so no two samples' fetches
+// overlap. Results are the same bits either way; the sampler tests run on every target.
 #if defined(KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_
 #undef KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_
@@ -33,6 +33,13 @@ HWY_INLINE void StoreLaneIndices(VI index, int32_t (&at)[8]) {
   asm("" : "+m"(at));
 }
 #endif
+
+// A texture coordinate that is NaN, infinite or beyond +-1e6 becomes 0, so it samples texel 0
+// instead of indexing with garbage.
+HWY_INLINE VF BoundedCoordinate(VF u) {
+  const DF df;
+  return hn::IfThenElseZero(hn::Lt(hn::Abs(u), hn::Set(df, 1e6f)), u);
+}
 
 // float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
 // nearest (RoundInRange). On AVX2 the bare conversion instruction: Highway's ConvertTo and

@@ -98,14 +98,13 @@ struct BilinearFootprint {
 
 // kPowerOfTwoRepeat: the caller has checked t.power_of_two_repeat for a loop of samples, so the
 // check per sample compiles away (GCC does not take it out of the search loops by itself).
-template <bool kPowerOfTwoRepeat = false>
+// kBoundedCoords: the caller guarantees finite coordinates of at most a few million (the searches
+// bound their start and steps once), so they are not bounded again at every sample.
+template <bool kPowerOfTwoRepeat = false, bool kBoundedCoords = false>
 HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l, VF u, VF v, bool need_all) {
   const DF df;
   const DI di;
-  // NaN or infinite coordinates sample texel 0 instead of indexing with garbage.
-  const VF limit = hn::Set(df, 1e6f);
-  u = hn::IfThenElseZero(hn::Lt(hn::Abs(u), limit), u);
-  v = hn::IfThenElseZero(hn::Lt(hn::Abs(v), limit), v);
+  if constexpr (!kBoundedCoords) u = BoundedCoordinate(u), v = BoundedCoordinate(v);
   const VF x = hn::Sub(hn::Mul(u, l.width), hn::Set(df, 0.5f));
   const VF y = hn::Sub(hn::Mul(v, l.height), hn::Set(df, 0.5f));
   const VF x0 = hn::Floor(x), y0 = hn::Floor(y);
@@ -400,28 +399,41 @@ HWY_INLINE Rgba SampleAnisotropic(const TextureView& t, VF u, VF v, VF dudx, VF 
   return {hn::Mul(sum.r, inv_n), hn::Mul(sum.g, inv_n), hn::Mul(sum.b, inv_n), hn::Mul(sum.a, inv_n)};
 }
 
-// R of the texels at `index` of a kHeightFootprint texture (byte 0 is the texel's own R).
-HWY_INLINE VF HeightTexel(const TextureView& t, VI index) {
-  return UnpackChannel(GatherTexels(t.texels, index), 0);
+// Byte kShift / 8 of each lane's 32-bit texel, in 0..255 (byte 0 needs no shift, byte 3 no mask).
+template <int kShift>
+HWY_INLINE VF TexelByte(VU texel) {
+  const DU du;
+  VU bits = texel;
+  if constexpr (kShift > 0) bits = hn::ShiftRight<kShift>(bits);
+  if constexpr (kShift < 24) bits = hn::And(bits, hn::Set(du, 0xFFu));
+  return hn::ConvertTo(DF(), hn::BitCast(DI(), bits));
 }
 
-// Bilinear height (the R channel) from a kHeightFootprint texture: one gather per level on repeat.
-// The packed neighbours are those of wrap(x0), wrap(wrap(x0) + 1), which equals wrap(x0 + 1) only
-// for repeat: clamp needs texel 0 twice at x0 = -1 and mirror walks backwards in odd periods, so
-// those gather the four wrapped texels' own R.
-template <bool kPowerOfTwoRepeat = false>
-HWY_INLINE VF SampleHeightBilinear(const TextureView& t, const LevelLanes& level, VF u, VF v) {
+// Heights are filtered in byte units (0..255) and scaled to [0, 1] once per sample, not per texel.
+constexpr float kPerByte = 1.0f / 255.0f;
+
+// Bilinear height (the R channel) of a kHeightFootprint texture, in byte units: one gather per
+// level on repeat. The packed neighbours are those of wrap(x0), wrap(wrap(x0) + 1), which equals
+// wrap(x0 + 1) only for repeat: clamp needs texel 0 twice at x0 = -1 and mirror walks backwards in
+// odd periods, so those gather the four wrapped texels' own R. For the template flags see Footprint.
+template <bool kPowerOfTwoRepeat, bool kBoundedCoords>
+HWY_INLINE VF HeightBytesBilinear(const TextureView& t, const LevelLanes& level, VF u, VF v) {
   if (!kPowerOfTwoRepeat && t.wrap != WrapMode::kRepeat) {
-    const BilinearFootprint f = Footprint(t, level, u, v, true);
-    const VF top = Lerp(HeightTexel(t, f.i00), HeightTexel(t, f.i10), f.fx);
-    const VF bottom = Lerp(HeightTexel(t, f.i01), HeightTexel(t, f.i11), f.fx);
+    const BilinearFootprint f = Footprint<false, kBoundedCoords>(t, level, u, v, true);
+    const auto red = [&](VI index) { return TexelByte<0>(GatherTexels(t.texels, index)); };
+    const VF top = Lerp(red(f.i00), red(f.i10), f.fx);
+    const VF bottom = Lerp(red(f.i01), red(f.i11), f.fx);
     return Lerp(top, bottom, f.fy);
   }
-  const BilinearFootprint f = Footprint<kPowerOfTwoRepeat>(t, level, u, v, false);
+  const BilinearFootprint f = Footprint<kPowerOfTwoRepeat, kBoundedCoords>(t, level, u, v, false);
   const VU texel = GatherTexels(t.texels, f.i00);
-  const VF top = Lerp(UnpackChannel(texel, 0), UnpackChannel(texel, 8), f.fx);
-  const VF bottom = Lerp(UnpackChannel(texel, 16), UnpackChannel(texel, 24), f.fx);
+  const VF top = Lerp(TexelByte<0>(texel), TexelByte<8>(texel), f.fx);
+  const VF bottom = Lerp(TexelByte<16>(texel), TexelByte<24>(texel), f.fx);
   return Lerp(top, bottom, f.fy);
+}
+template <bool kPowerOfTwoRepeat = false>
+HWY_INLINE VF SampleHeightBilinear(const TextureView& t, const LevelLanes& level, VF u, VF v) {
+  return hn::Mul(HeightBytesBilinear<kPowerOfTwoRepeat, false>(t, level, u, v), hn::Set(DF(), kPerByte));
 }
 HWY_INLINE VF SampleHeightBilinear(const TextureView& t, VI level, VF u, VF v) {
   return SampleHeightBilinear(t, LevelsOf(t, level), u, v);
@@ -442,14 +454,14 @@ HWY_INLINE HeightMips HeightMipsOf(const TextureView& t, const MipPair& m) {
   return h;
 }
 
-template <bool kPowerOfTwoRepeat = false>
-HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const HeightMips& m, VF u, VF v) {
-  const VF near = SampleHeightBilinear<kPowerOfTwoRepeat>(t, m.level0, u, v);
+template <bool kPowerOfTwoRepeat = false, bool kBoundedCoords = false>
+HWY_INLINE VF HeightBytesTrilinear(const TextureView& t, const HeightMips& m, VF u, VF v) {
+  const VF near = HeightBytesBilinear<kPowerOfTwoRepeat, kBoundedCoords>(t, m.level0, u, v);
   if (m.one_level) return near;
-  return Lerp(near, SampleHeightBilinear<kPowerOfTwoRepeat>(t, m.level1, u, v), m.blend);
+  return Lerp(near, HeightBytesBilinear<kPowerOfTwoRepeat, kBoundedCoords>(t, m.level1, u, v), m.blend);
 }
 HWY_INLINE VF SampleHeightTrilinear(const TextureView& t, const MipPair& m, VF u, VF v) {
-  return SampleHeightTrilinear(t, HeightMipsOf(t, m), u, v);
+  return hn::Mul(HeightBytesTrilinear(t, HeightMipsOf(t, m), u, v), hn::Set(DF(), kPerByte));
 }
 
 // Two channels of an RG8 texture (the normal map of --normal-format rg), in [0, 1].
