@@ -49,7 +49,11 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
   const size_t lanes = hn::Lanes(dd);
   constexpr int32_t kStride = sizeof(ClipVertex) / sizeof(float);
   static_assert(sizeof(ClipVertex) % sizeof(float) == 0, "ClipVertex is gathered as floats");
+#if HWY_TARGET == HWY_AVX2
+  static_assert(kMaxLanes == 4, "AVX2 projects four vertices at a time");
+#else
   const VI gather = hn::Mul(hn::Iota(di, 0), hn::Set(di, kStride));
+#endif
   const VF zero_f = hn::Zero(df), one_f = hn::Set(df, 1.0f), g = hn::Set(df, guard_band);
   const VF largest = hn::Set(df, std::numeric_limits<float>::max());
   const VD half = hn::Set(dd, 0.5), one = hn::Set(dd, 1.0), zero = hn::Zero(dd);
@@ -65,8 +69,17 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
   };
   for (; i + lanes <= vertices.size(); i += lanes) {
     const float* clip = &vertices[i].clip.x;
+#if HWY_TARGET == HWY_AVX2
+    // Four vertices' (x, y, z, w) in four loads and a transpose: AVX2's gathers are microcoded on
+    // AMD Zen (techniques/texel_gather-inl.h), and these four took a fifth of the projection there.
+    __m128 r0 = _mm_loadu_ps(clip), r1 = _mm_loadu_ps(clip + kStride);
+    __m128 r2 = _mm_loadu_ps(clip + 2 * kStride), r3 = _mm_loadu_ps(clip + 3 * kStride);
+    _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+    const VF x{r0}, y{r1}, z{r2}, w{r3};
+#else
     const VF x = hn::GatherIndex(df, clip, gather), y = hn::GatherIndex(df, clip + 1, gather);
     const VF z = hn::GatherIndex(df, clip + 2, gather), w = hn::GatherIndex(df, clip + 3, gather);
+#endif
     // ClipOutcode: the planes of clipper.cpp, distance (px x + py y) + (pz z + pw w).
     VI code = hn::Zero(di);
     const auto plane = [&](int bit, float px, float py, float pz, VF pw) {

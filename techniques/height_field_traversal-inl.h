@@ -175,16 +175,6 @@ HWY_INLINE VF ExitAlong(const ExitAxis& axis, VF x0, VF lo, VF hi) {
   return hn::Mul(hn::Sub(hn::IfThenElse(axis.forward, hi, lo), x0), axis.inv_d);
 }
 
-// A depth byte of a cell, unscaled (0..255): the traversal works in byte units of depth.
-template <int kShift>
-HWY_INLINE VF DepthByte(VU cell) {
-  const DF df;
-  const DI di;
-  VU byte = hn::ShiftRight<kShift>(cell);
-  if constexpr (kShift < 24) byte = hn::And(byte, hn::Set(DU(), 0xFFu));
-  return hn::ConvertTo(df, hn::BitCast(di, byte));
-}
-
 // Depth at X on the level-0 surface, from the chain's level-0 cells: bilinear from the four corners,
 // or the texel's own depth on the texel-flat surface (its four bytes are equal).
 HWY_INLINE VF Level0Depth(const MaxMipView& m, VF x, VF y) {
@@ -344,9 +334,9 @@ class MaxMipTraversal {
     const VF t = t_now_;
     const VF fx = fetched.fx, fy = fetched.fy;
     const VF exit_x = fetched.exit_x, exit_y = fetched.exit_y;
-    const VU bytes = fetched.bytes;
-    const VF d00 = DepthByte<0>(bytes), d10 = DepthByte<8>(bytes);
-    const VF d01 = DepthByte<16>(bytes), d11 = DepthByte<24>(bytes);
+    const VU bytes = fetched.bytes;  // depth in byte units (0..255): the traversal works in those
+    const VF d00 = TexelByte<0>(bytes), d10 = TexelByte<8>(bytes);
+    const VF d01 = TexelByte<16>(bytes), d11 = TexelByte<24>(bytes);
 
     // Where the ray leaves the cell (or its end).
     const VF t_out = hn::Max(hn::Min(hn::Min(exit_x, exit_y), r_.t_max), t);

@@ -40,9 +40,9 @@ struct SurfaceFunctor {
 
   // Depth below the polygon, d in [0, 1], bilinear on the pair of mips chosen for the pixel.
   // kPowerOfTwoRepeat: the height map is known to wrap by AND (see Footprint); the convention is
-  // copied in, so neither is looked up again at every sample of a search. Only the searches of
-  // height_search-inl.h call it, and they keep their coordinates bounded (BoundedCoordinate on
-  // their start and steps), so the samples do not bound them again.
+  // copied in, so neither is looked up again at every sample of a search. Its callers bound their
+  // coordinates once (BoundedCoordinate: the searches of height_search-inl.h on their start and
+  // steps, BumpNormal on the pixel's uv), so the samples do not bound them again.
   template <bool kPowerOfTwoRepeat = false>
   struct DepthSampler {
     DepthSampler(const SurfaceParams& params, const HeightMips& height_mips)
@@ -397,11 +397,12 @@ struct SurfaceFunctor {
     const DF df;
     const DepthSampler<> depth_at(p, HeightMipsOf(p.height, SelectMips(p.height, LodOf(p.height, uv))));
     const float du = 1.0f / p.height.level_widthf[0], dv = 1.0f / p.height.level_heightf[0];
+    const VF u = BoundedCoordinate(uv.u), v = BoundedCoordinate(uv.v);
     // depth = 1 - height: the height gradient is minus the depth gradient.
-    const VF dh_du = hn::Mul(hn::Sub(depth_at(hn::Sub(uv.u, hn::Set(df, du)), uv.v),
-                                     depth_at(hn::Add(uv.u, hn::Set(df, du)), uv.v)), hn::Set(df, 0.5f / du));
-    const VF dh_dv = hn::Mul(hn::Sub(depth_at(uv.u, hn::Sub(uv.v, hn::Set(df, dv))),
-                                     depth_at(uv.u, hn::Add(uv.v, hn::Set(df, dv)))), hn::Set(df, 0.5f / dv));
+    const VF dh_du = hn::Mul(hn::Sub(depth_at(hn::Sub(u, hn::Set(df, du)), v),
+                                     depth_at(hn::Add(u, hn::Set(df, du)), v)), hn::Set(df, 0.5f / du));
+    const VF dh_dv = hn::Mul(hn::Sub(depth_at(u, hn::Sub(v, hn::Set(df, dv))),
+                                     depth_at(u, hn::Add(v, hn::Set(df, dv)))), hn::Set(df, 0.5f / dv));
     const VF s = hn::Set(df, -p.height_scale * p.bump_strength);
     return Normalize(Vec3{hn::Mul(s, dh_du), hn::Mul(s, dh_dv), hn::Set(df, 1.0f)});
   }
