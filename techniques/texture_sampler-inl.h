@@ -98,8 +98,8 @@ struct BilinearFootprint {
 
 // kPowerOfTwoRepeat: the caller has checked t.power_of_two_repeat for a loop of samples, so the
 // check per sample compiles away (GCC does not take it out of the search loops by itself).
-// kBoundedCoords: the caller guarantees finite coordinates of at most a few million (the searches
-// bound their start and steps once), so they are not bounded again at every sample.
+// kBoundedCoords: the caller guarantees finite coordinates of at most a few million (the depth
+// sampler's callers bound theirs once, surface_functor-inl.h), so they are not bounded again here.
 template <bool kPowerOfTwoRepeat = false, bool kBoundedCoords = false>
 HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l, VF u, VF v, bool need_all) {
   const DF df;
