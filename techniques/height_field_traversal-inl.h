@@ -188,8 +188,9 @@ HWY_INLINE VF Level0Depth(const MaxMipView& m, VF x, VF y) {
   const VU cell = GatherTexels(m.cells, index);
   const VF fx = hn::Min(hn::Max(hn::Sub(x, cx.lo), hn::Zero(df)), one);
   const VF fy = hn::Min(hn::Max(hn::Sub(y, cy.lo), hn::Zero(df)), one);
-  const VF top = Lerp(UnpackChannel(cell, 0), UnpackChannel(cell, 8), fx);
-  const VF bottom = Lerp(UnpackChannel(cell, 16), UnpackChannel(cell, 24), fx);
+  const VF per_byte = hn::Set(df, kPerByte);  // per texel: scaling after the blend would move the hits' last bits
+  const VF top = Lerp(hn::Mul(TexelByte<0>(cell), per_byte), hn::Mul(TexelByte<8>(cell), per_byte), fx);
+  const VF bottom = Lerp(hn::Mul(TexelByte<16>(cell), per_byte), hn::Mul(TexelByte<24>(cell), per_byte), fx);
   return Lerp(top, bottom, fy);
 }
 

@@ -143,14 +143,6 @@ HWY_INLINE BilinearFootprint Footprint(const TextureView& t, VI level, VF u, VF 
   return Footprint(t, LevelsOf(t, level), u, v, need_all);
 }
 
-HWY_INLINE VF UnpackChannel(VU texel, int shift) {
-  const DF df;
-  const DI di;
-  const DU du;
-  const VU bits = hn::And(hn::ShiftRightSame(texel, shift), hn::Set(du, 0xFFu));
-  return hn::Mul(hn::ConvertTo(df, hn::BitCast(di, bits)), hn::Set(df, 1.0f / 255.0f));
-}
-
 // The four channels of the RGBA8 texels at `index` in byte units (0..255): sRGB colour channels
 // decoded to linear (x 255) first, per texel before filtering, so filtering stays linear in both
 // cases and one multiply by 1/255 after it (FromBytes) replaces one per texel and channel.
