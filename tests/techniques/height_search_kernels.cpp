@@ -14,6 +14,7 @@
 #include <hwy/highway.h>
 
 #include "techniques/height_search-inl.h"
+#include "techniques/surface_functor-inl.h"
 #include "techniques/surface_shading-inl.h"
 #include "techniques/texture_sampler-inl.h"
 #include "tests/techniques/lane_io-inl.h"
@@ -195,6 +196,28 @@ std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<
   return out;
 }
 
+template <bool kPowerOfTwoRepeat>
+SearchDepthSamples SearchDepths(const SurfaceParams& params, const std::vector<glm::vec2>& uv,
+                                const std::vector<float>& lods) {
+  const DF df;
+  const TextureView& t = params.height;
+  SearchDepthSamples out{std::vector<float>(uv.size()), std::vector<float>(uv.size())};
+  for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
+    const kn::MipPair mips = kn::SelectMips(t, LoadLanes(lods, i, [](float x) { return x; }));
+    const VF u = LoadU(uv, i), v = LoadV(uv, i);
+    const typename kn::SurfaceFunctor<Technique::kRelief>::template DepthSampler<kPowerOfTwoRepeat> depth_at(
+        params, kn::HeightMipsOf(t, mips));
+    StoreLanes(depth_at(kn::BoundedCoordinate(u), kn::BoundedCoordinate(v)), i, out.searched,
+               [](float& o, float x) { o = x; });
+    StoreLanes(kn::SampleHeightTrilinear(t, mips, u, v), i, out.heights, [](float& o, float x) { o = x; });
+  }
+  return out;
+}
+SearchDepthSamples SearchDepthSamplesOf(const SurfaceParams& params, const std::vector<glm::vec2>& uv,
+                                        const std::vector<float>& lods, bool power_of_two_repeat_known) {
+  return power_of_two_repeat_known ? SearchDepths<true>(params, uv, lods) : SearchDepths<false>(params, uv, lods);
+}
+
 std::vector<glm::vec4> Anisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
                                    const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,
                                    int max_aniso) {
@@ -247,6 +270,10 @@ std::vector<float> HeightBilinear(const TextureView&, const std::vector<int>&,
                                   const std::vector<glm::vec2>&, bool) {
   return {};
 }
+SearchDepthSamples SearchDepthSamplesOf(const SurfaceParams&, const std::vector<glm::vec2>&, const std::vector<float>&,
+                                        bool) {
+  return {};
+}
 std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::vec2>&,
                                    const std::vector<glm::vec2>&, const std::vector<glm::vec2>&, int) {
   return {};
@@ -290,6 +317,7 @@ HWY_EXPORT(TrilinearPair);
 HWY_EXPORT(HeightBilinear);
 HWY_EXPORT(QuadLod);
 HWY_EXPORT(Anisotropic);
+HWY_EXPORT(SearchDepthSamplesOf);
 
 std::vector<SearchHit> RunSearch(const DepthField& field, const SearchConfig& config,
                                  const std::vector<ViewRay>& rays) {
@@ -326,6 +354,10 @@ std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
 std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv,
                               const TextureView& sized_like) {
   return HWY_DYNAMIC_DISPATCH(QuadLod)(texture, uv, sized_like);
+}
+SearchDepthSamples RunSearchDepthSamples(const SurfaceParams& params, const std::vector<glm::vec2>& uv,
+                                         const std::vector<float>& lods, bool power_of_two_repeat_known) {
+  return HWY_DYNAMIC_DISPATCH(SearchDepthSamplesOf)(params, uv, lods, power_of_two_repeat_known);
 }
 std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,
                                             const std::vector<glm::vec2>& ddx, const std::vector<glm::vec2>& ddy,

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "techniques/surface_params.h"
 #include "techniques/texture_view.h"
 
 namespace knurl::test {
@@ -83,6 +84,18 @@ std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const Textur
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,
                                            const std::vector<glm::vec2>& uv, bool power_of_two_repeat_known = false);
+
+// The height field as the searches sample it and as the checking sampler does, on the mip pair of
+// lods[i] of params.height: `searched`, the functors' DepthSampler (which leaves bounding the
+// coordinates to its callers) at BoundedCoordinate(uv[i]), as LinearSearch and SelfShadow hand it
+// coordinates, in params.height_convention's depth; `heights`, SampleHeightTrilinear (which bounds
+// every sample) at uv[i]. power_of_two_repeat_known: the sampler instantiation for maps that wrap
+// by AND, as the functors pick it.
+struct SearchDepthSamples {
+  std::vector<float> searched, heights;
+};
+SearchDepthSamples RunSearchDepthSamples(const SurfaceParams& params, const std::vector<glm::vec2>& uv,
+                                         const std::vector<float>& lods, bool power_of_two_repeat_known);
 
 // SampleAnisotropic at uv[i] with the uv derivatives ddx[i], ddy[i] and at most max_aniso samples.
 std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const std::vector<glm::vec2>& uv,

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "techniques/surface_params.h"
 #include "techniques/texture.h"
 #include "techniques/texture_sampler_reference.h"
 #include "techniques/texture_view.h"
@@ -822,6 +823,70 @@ TEST_CASE("the height sampler that knows its map wraps by AND equals the one tha
     size_t differing = 0;
     for (size_t i = 0; i < known.size(); ++i) differing += known[i] != checked[i] ? 1 : 0;
     CHECK(differing == 0);
+  });
+}
+
+TEST_CASE("the searches' depth sampler on bounded coordinates equals the sampler that bounds every sample",
+          "[height_search][sampler]") {
+  // LinearSearch and SelfShadow bound their start and steps once (BoundedCoordinate) and their
+  // DepthSampler skips the bound, filtering in byte units: the same heights as the checking
+  // SampleHeightTrilinear, bit for bit in the depth convention (both scale the filtered bytes by
+  // 1/255 once) and within the rounding of 1 - h (one fused multiply-add against a product and a
+  // subtraction) in the height convention; on hostile coordinates too, which both take to texel 0.
+  std::mt19937 rng(71);
+  std::uniform_int_distribution<uint32_t> byte(0, 255);
+  std::vector<uint32_t> odd_sized(48 * 20);
+  for (uint32_t& t : odd_sized) t = PackRgba8(byte(rng), byte(rng), byte(rng), byte(rng));
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  ForEachTarget([&] {
+    struct Map {
+      const char* name;
+      Texture texture;
+    };
+    const Map maps[] = {
+        {"64x32 repeat", RandomTexture(72, WrapMode::kRepeat, ColorSpace::kLinear)},
+        {"64x32 clamp", RandomTexture(73, WrapMode::kClamp, ColorSpace::kLinear)},
+        {"64x32 mirror", RandomTexture(74, WrapMode::kMirror, ColorSpace::kLinear)},
+        {"48x20 repeat", MakeMipmappedTexture(Level(48, 20, odd_sized), 4, ColorSpace::kLinear, WrapMode::kRepeat,
+                                              "odd-sized")},
+    };
+    for (const Map& map : maps) {
+      INFO(map.name);
+      const PackedTexture packed(map.texture, PackedTexture::Layout::kHeightFootprint);
+      SamplePoints p = RandomSamplePoints(1000, 75, static_cast<int>(map.texture.levels.size()));
+      for (size_t i = 0; i < p.uv.size(); i += 3) p.uv[i] = p.uv[i] * 700.0f - glm::vec2(350.0f);
+      for (const glm::vec2 hostile : {glm::vec2(nan, 0.3f), glm::vec2(0.3f, -inf), glm::vec2(inf, nan),
+                                      glm::vec2(1e6f, 0.7f), glm::vec2(-2.5e6f, 1e30f), glm::vec2(999999.0f, -999999.0f)}) {
+        p.uv.push_back(hostile);
+        p.lods.push_back(0.75f);
+      }
+      for (const bool known : {false, true}) {
+        if (known && !packed.View().power_of_two_repeat) continue;
+        for (const HeightConvention convention : {HeightConvention::kDepth, HeightConvention::kHeight}) {
+          INFO("wrap by AND known: " << known << ", depth convention: " << (convention == HeightConvention::kDepth));
+          SurfaceParams params;
+          params.height = packed.View();
+          params.height_convention = convention;
+          const SearchDepthSamples s = RunSearchDepthSamples(params, p.uv, p.lods, known);
+          REQUIRE(s.searched.size() == p.uv.size());
+          REQUIRE(s.heights.size() == p.uv.size());
+          size_t differing = 0, worst = 0;
+          double max_error = 0.0;
+          for (size_t i = 0; i < p.uv.size(); ++i) {
+            if (convention == HeightConvention::kDepth) {
+              differing += s.searched[i] != s.heights[i] ? 1 : 0;
+              continue;
+            }
+            double error = std::abs(static_cast<double>(s.searched[i]) - (1.0 - s.heights[i]));
+            if (!std::isfinite(error)) error = std::numeric_limits<double>::infinity();
+            if (error > max_error) max_error = error, worst = i;
+          }
+          CHECK(differing == 0);
+          INFO("max error " << max_error << " at uv (" << p.uv[worst].x << ", " << p.uv[worst].y << ")");
+          CHECK(max_error <= 0x1p-24);
+        }
+      }
+    }
   });
 }
 
