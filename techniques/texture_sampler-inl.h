@@ -65,16 +65,22 @@ HWY_INLINE VF WrapTexel(VF i, VF size, WrapMode wrap) {
   }
 }
 
-// Sizes and offsets of the mip level each lane samples.
+// Sizes and offsets of the mip level each lane samples; mask_x, mask_y (width - 1, height - 1) wrap
+// power-of-two repeat levels by AND. They are worked out here, once per level lookup: a search
+// looks its levels up once and samples them many times, and in its loops GCC recomputed them at
+// every sample.
 struct LevelLanes {
   VF width, height;
   VI row_width, offset;
+  VI mask_x, mask_y;
 };
 HWY_INLINE LevelLanes GatherLevels(const TextureView& t, VI level) {
   const DF df;
   const DI di;
-  const VF w = hn::GatherIndex(df, t.level_widthf, level);
-  return {w, hn::GatherIndex(df, t.level_heightf, level), TruncateInRange(w), hn::GatherIndex(di, t.level_offset, level)};
+  const VF w = hn::GatherIndex(df, t.level_widthf, level), h = hn::GatherIndex(df, t.level_heightf, level);
+  const VI row_width = TruncateInRange(w), one = hn::Set(di, 1);
+  return {w, h, row_width, hn::GatherIndex(di, t.level_offset, level), hn::Sub(row_width, one),
+          hn::Sub(TruncateInRange(h), one)};
 }
 // Every lane on level k (the usual case: the LOD changes slowly across a 4x4 block): broadcasts
 // instead of three gathers.
@@ -82,7 +88,7 @@ HWY_INLINE LevelLanes BroadcastLevel(const TextureView& t, int k) {
   const DF df;
   const DI di;
   return {hn::Set(df, t.level_widthf[k]), hn::Set(df, t.level_heightf[k]), hn::Set(di, t.level_width[k]),
-          hn::Set(di, t.level_offset[k])};
+          hn::Set(di, t.level_offset[k]), hn::Set(di, t.level_width[k] - 1), hn::Set(di, t.level_height[k] - 1)};
 }
 HWY_INLINE LevelLanes LevelsOf(const TextureView& t, VI level) {
   const DI di;
@@ -116,10 +122,9 @@ HWY_INLINE BilinearFootprint Footprint(const TextureView& t, const LevelLanes& l
     // i mod 2^n = i AND (2^n - 1) for every int32 i, negative ones included. Indices beyond
     // int32 (|u| near the 1e6 limit on big levels) still AND into the level.
     const VI one = hn::Set(di, 1);
-    const VI mask_x = hn::Sub(l.row_width, one), mask_y = hn::Sub(TruncateInRange(l.height), one);
     const VI ix = TruncateInRange(x0), iy = TruncateInRange(y0);
-    xa = hn::And(ix, mask_x), ya = hn::And(iy, mask_y);
-    xb = hn::And(hn::Add(ix, one), mask_x), yb = hn::And(hn::Add(iy, one), mask_y);
+    xa = hn::And(ix, l.mask_x), ya = hn::And(iy, l.mask_y);
+    xb = hn::And(hn::Add(ix, one), l.mask_x), yb = hn::And(hn::Add(iy, one), l.mask_y);
   } else {
     const VF one = hn::Set(df, 1.0f);
     xa = TruncateInRange(WrapTexel(x0, l.width, t.wrap));
