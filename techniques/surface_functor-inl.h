@@ -90,7 +90,10 @@ struct SurfaceFunctor {
   // `texture`: the albedo times the geometric normal's diffuse term.
   HWY_INLINE void ShadeTextured(const Fragments& in, const UvFootprint& uv, const Rgba& albedo, FragmentOutput& out) const {
     const DF df;
-    const Vec3 position = VaryingVec3(in, kVaryingPosition);
+    // The position only where the light or the shadow map reads it (not bench-spec T's directional
+    // light): GCC interpolated its three varyings unconditionally, 3 % of T's instructions.
+    const bool needs_position = p.light.type != LightType::kDirectional || p.shadow_map.depth;
+    const Vec3 position = needs_position ? VaryingVec3(in, kVaryingPosition) : Splat(glm::vec3(0.0f));
     const LightSample light_sample = SampleLight(p.light, position);
     const Vec3& light = light_sample.l;
     const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
