@@ -499,13 +499,13 @@ TextureLevel Level(int width, int height, std::vector<uint32_t> texels) {
   return level;
 }
 
-// A 64 x 32 texture of random bytes (seeded) with its mip chain down to 1 x 1.
-Texture RandomTexture(uint32_t seed, WrapMode wrap, ColorSpace color_space) {
+// A texture of random bytes (seeded), 64 x 32 unless told, with its mip chain down to 1 x 1.
+Texture RandomTexture(uint32_t seed, WrapMode wrap, ColorSpace color_space, int width = 64, int height = 32) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<uint32_t> byte(0, 255);
-  std::vector<uint32_t> texels(64 * 32);
+  std::vector<uint32_t> texels(static_cast<size_t>(width) * height);
   for (uint32_t& t : texels) t = PackRgba8(byte(rng), byte(rng), byte(rng), byte(rng));
-  return MakeMipmappedTexture(Level(64, 32, std::move(texels)), 4, color_space, wrap, "random");
+  return MakeMipmappedTexture(Level(width, height, std::move(texels)), 4, color_space, wrap, "random");
 }
 
 const char* WrapName(WrapMode wrap) {
@@ -833,10 +833,6 @@ TEST_CASE("the searches' depth sampler on bounded coordinates equals the sampler
   // SampleHeightTrilinear, bit for bit in the depth convention (both scale the filtered bytes by
   // 1/255 once) and within the rounding of 1 - h (one fused multiply-add against a product and a
   // subtraction) in the height convention; on hostile coordinates too, which both take to texel 0.
-  std::mt19937 rng(71);
-  std::uniform_int_distribution<uint32_t> byte(0, 255);
-  std::vector<uint32_t> odd_sized(48 * 20);
-  for (uint32_t& t : odd_sized) t = PackRgba8(byte(rng), byte(rng), byte(rng), byte(rng));
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   ForEachTarget([&] {
     struct Map {
@@ -847,8 +843,7 @@ TEST_CASE("the searches' depth sampler on bounded coordinates equals the sampler
         {"64x32 repeat", RandomTexture(72, WrapMode::kRepeat, ColorSpace::kLinear)},
         {"64x32 clamp", RandomTexture(73, WrapMode::kClamp, ColorSpace::kLinear)},
         {"64x32 mirror", RandomTexture(74, WrapMode::kMirror, ColorSpace::kLinear)},
-        {"48x20 repeat", MakeMipmappedTexture(Level(48, 20, odd_sized), 4, ColorSpace::kLinear, WrapMode::kRepeat,
-                                              "odd-sized")},
+        {"48x20 repeat", RandomTexture(71, WrapMode::kRepeat, ColorSpace::kLinear, 48, 20)},
     };
     for (const Map& map : maps) {
       INFO(map.name);
