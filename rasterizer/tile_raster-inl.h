@@ -248,17 +248,12 @@ class BatchShader {
     }
   }
 
-  // After each triangle: a part-filled packed batch still reading the triangle's planes is shaded,
-  // or, after a triangle of a few pixels, takes its varyings interpolated to go on with the next
-  // triangle's quads. Carrying costs the interpolation of every varying; it pays where triangles
-  // cover about a quad each (diced micro-triangles), not on triangles of tens of pixels (bench-sphere
-  // T, 14 pixels per triangle, ran slower when every triangle carried: README, tile raster).
+  // After each triangle: a part-filled packed batch still reading the triangle's planes takes its
+  // varyings interpolated, to go on with the next triangle's quads instead of being shaded with
+  // idle quads. That costs the interpolation of every varying once, less than a shading functor
+  // spends on the idle quads (README, tile raster, measures both).
   HWY_INLINE void EndTriangle(const TriangleSetup& t) {
     if (packed_.quads == 0 || packed_in_.varyings) return;
-    if ((t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) > kCarryBoxPixels) {
-      ShadePacked();
-      return;
-    }
     const int varying_count = t.varying_count;
     for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
     packed_in_.planes = nullptr, packed_in_.varyings = packed_varyings_;
@@ -275,8 +270,6 @@ class BatchShader {
   static constexpr size_t kGroup = GroupBatchesOf<Functor>();
   static constexpr size_t kQuads = hn::MaxLanes(DF()) / 4;
   static constexpr uint32_t kAllQuads = (1u << kQuads) - 1;
-  // Triangles whose pixel box is at most this big leave a part-filled packed batch to the next.
-  static constexpr int kCarryBoxPixels = 16;
 
   // Where a shaded batch goes: its own pixels from quad_offset[0] on (quads == 0), or, packed,
   // quad q to quad_offset[q] for q < quads.
