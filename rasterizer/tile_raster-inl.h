@@ -50,16 +50,30 @@ namespace HWY_NAMESPACE {
 alignas(64) inline constexpr int32_t kBlockLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
 alignas(64) inline constexpr int32_t kBlockLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
 
-enum class EdgeClass { kOutside, kInside, kPartial };
-
-// Classifies an SxS pixel block with top-left pixel (x, y) against edge e; `e0` = E at that pixel.
-HWY_INLINE EdgeClass ClassifyBlock(const EdgeFunction& e, int64_t e0, int size) {
+// The edges' reach over an SxS pixel block: over the block's pixel centres edge i lies in
+// [E0 + lo[i], E0 + hi[i]], E0 its value at the block's first pixel. Worked out once per triangle
+// and tile: GCC cannot keep the triangle's edges in registers across the shading's stores.
+struct BlockReach {
+  int64_t lo[3], hi[3];
+};
+HWY_INLINE BlockReach ReachOver(const TriangleSetup& t, int size) {
   const int64_t span = int64_t{256} * (size - 1);
-  const int64_t a = e.a, b = e.b;
-  const int64_t max_e = e0 + std::max<int64_t>(a, 0) * span + std::max<int64_t>(b, 0) * span;
-  if (max_e < 0) return EdgeClass::kOutside;
-  const int64_t min_e = e0 + std::min<int64_t>(a, 0) * span + std::min<int64_t>(b, 0) * span;
-  return min_e >= 0 ? EdgeClass::kInside : EdgeClass::kPartial;
+  BlockReach r;
+  for (int i = 0; i < 3; ++i) {
+    const int64_t a = t.edges[i].a, b = t.edges[i].b;
+    r.hi[i] = (std::max<int64_t>(a, 0) + std::max<int64_t>(b, 0)) * span;
+    r.lo[i] = (std::min<int64_t>(a, 0) + std::min<int64_t>(b, 0)) * span;
+  }
+  return r;
+}
+
+// Whether a block with edge values e0 at its first pixel may hold a covered pixel (no edge has it
+// wholly outside); `partial` bit i: edge i crosses it. One branch for the outcome: the sign of the
+// three maxima's OR is set iff one of them is negative.
+HWY_INLINE bool ClassifyBlock(const int64_t (&e0)[3], const BlockReach& r, uint8_t& partial) {
+  partial = static_cast<uint8_t>(int{e0[0] + r.lo[0] < 0} | int{e0[1] + r.lo[1] < 0} << 1 |
+                                 int{e0[2] + r.lo[2] < 0} << 2);
+  return ((e0[0] + r.hi[0]) | (e0[1] + r.hi[1]) | (e0[2] + r.hi[2])) >= 0;
 }
 
 struct BlockEdges {
@@ -487,39 +501,36 @@ void RasterizeTile(const TileShadeJob& job) {
       shader.EndTriangle(t);
       continue;
     }
-    // 16x16 blocks overlapping the bounding box, then their 4x4 blocks.
+    // 16x16 blocks overlapping the bounding box, then their 4x4 blocks, edge values stepped along
+    // each row of blocks.
+    const BlockReach reach16 = ReachOver(t, kBlockSize), reach4 = ReachOver(t, 4);
+    int64_t block_step_x[3];
+    for (int e = 0; e < 3; ++e) block_step_x[e] = int64_t{t.edges[e].a} * 256 * 4;
     for (int by16 = (y0 - job.tile_y0) / kBlockSize; by16 <= (y1 - job.tile_y0) / kBlockSize; ++by16) {
       for (int bx16 = (x0 - job.tile_x0) / kBlockSize; bx16 <= (x1 - job.tile_x0) / kBlockSize; ++bx16) {
         const int px16 = job.tile_x0 + bx16 * kBlockSize, py16 = job.tile_y0 + by16 * kBlockSize;
-        uint8_t partial16 = 0;
-        bool outside = false;
-        for (int e = 0; e < 3 && !outside; ++e) {
-          const EdgeClass c = ClassifyBlock(t.edges[e], EvaluateEdge(t.edges[e], px16, py16), kBlockSize);
-          outside = c == EdgeClass::kOutside;
-          if (c == EdgeClass::kPartial) partial16 |= 1 << e;
-        }
-        if (outside) continue;
+        int64_t e16[3];
+        for (int e = 0; e < 3; ++e) e16[e] = EvaluateEdge(t.edges[e], px16, py16);
+        uint8_t partial16;
+        if (!ClassifyBlock(e16, reach16, partial16)) continue;
         const bool clip16 = px16 + kBlockSize - 1 > tile_x1 || py16 + kBlockSize - 1 > tile_y1;
         const int bx_begin = std::max(bx16 * 4, (x0 - job.tile_x0) / 4);
         const int bx_end = std::min(bx16 * 4 + 3, (x1 - job.tile_x0) / 4);
         const int by_begin = std::max(by16 * 4, (y0 - job.tile_y0) / 4);
         const int by_end = std::min(by16 * 4 + 3, (y1 - job.tile_y0) / 4);
         for (int by = by_begin; by <= by_end; ++by) {
+          const int py = job.tile_y0 + by * 4;
+          BlockEdges be;
+          for (int e = 0; e < 3; ++e) be.e0[e] = EvaluateEdge(t.edges[e], job.tile_x0 + bx_begin * 4, py);
           for (int bx = bx_begin; bx <= bx_end; ++bx) {
-            const int px = job.tile_x0 + bx * 4, py = job.tile_y0 + by * 4;
-            BlockEdges be;
+            const int px = job.tile_x0 + bx * 4;
+            // A 16x16 block no edge crosses holds only whole 4x4 blocks.
             be.partial = 0;
-            bool block_outside = false;
-            for (int e = 0; e < 3; ++e) {
-              be.e0[e] = EvaluateEdge(t.edges[e], px, py);
-              if (!(partial16 & (1 << e))) continue;  // fully inside at 16x16 level
-              const EdgeClass c = ClassifyBlock(t.edges[e], be.e0[e], 4);
-              if (c == EdgeClass::kOutside) { block_outside = true; break; }
-              if (c == EdgeClass::kPartial) be.partial |= 1 << e;
+            if (partial16 == 0 || ClassifyBlock(be.e0, reach4, be.partial)) {
+              const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
+              ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
             }
-            if (block_outside) continue;
-            const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
-            ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
+            for (int e = 0; e < 3; ++e) be.e0[e] += block_step_x[e];
           }
         }
       }
