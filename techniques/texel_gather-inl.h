@@ -128,6 +128,13 @@ HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) 
   const __m256 b = _mm256_castsi256_ps(_mm256_inserti128_si256(_mm256_castsi128_si256(two_lanes(2, 3)), two_lanes(6, 7), 1));
   return {VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)))},
           VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)))}};
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // Two 8-element gathers of 64-bit words at 4-byte scale (each lane's texel and the next), half
+  // the elements of two 16-element 32-bit gathers, then the words' halves split apart.
+  const DU du;
+  const VU lower{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, 4)};
+  const VU upper{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, 4)};
+  return {hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
 #else
   return {GatherTexels(base, index), GatherTexels(base, hn::Add(index, hn::Set(DI(), 1)))};
 #endif
