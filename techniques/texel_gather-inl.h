@@ -1,10 +1,11 @@
 // Texel gathers for the samplers (one 32-bit texel per lane, one 64-bit texel pair per lane of a
 // half vector, or a footprint row's two adjacent texels), and the coordinate bound and
-// float-to-index conversions before them. AVX-512 and SSE4 use Highway's gathers. On AVX2 the
-// lanes are loaded one by one and assembled: AMD Zen's vpgatherdd ymm is microcoded (39
-// micro-ops, 28 cycles of latency on Zen 3, against 8 loads and 8 inserts here), and a trilinear
-// sample's eight gathers alone overflow the core's reorder buffer, so no two samples' fetches
-// overlap. Results are the same bits either way; the sampler tests run on every target.
+// float-to-index conversions before them. AVX-512 and SSE4 use gathers (on AVX-512 a footprint
+// row's texel pairs as 64-bit elements). On AVX2 the lanes are loaded one by one and assembled:
+// AMD Zen's vpgatherdd ymm is microcoded (39 micro-ops, 28 cycles of latency on Zen 3, against 8
+// loads and 8 inserts here), and a trilinear sample's eight gathers alone overflow the core's
+// reorder buffer, so no two samples' fetches overlap. Results are the same bits either way; the
+// sampler tests run on every target.
 #if defined(KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_
 #undef KNURL_TECHNIQUES_TEXEL_GATHER_INL_H_
