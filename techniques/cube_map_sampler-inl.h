@@ -9,7 +9,6 @@
 #define KNURL_TECHNIQUES_CUBE_MAP_SAMPLER_INL_H_
 #endif
 
-#include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
@@ -104,7 +103,7 @@ HWY_INLINE VF CubeLod(const CubeMapView& c, VF x, VF y, VF z) {
                           hn::MulAdd(dyx, dyx, hn::MulAdd(dyy, dyy, hn::Mul(dyz, dyz))));
   const float half_size = 0.5f * c.level_sizef[0];
   const VF rho2 = hn::Mul(len2, hn::Set(df, half_size * half_size));
-  return hn::Mul(hn::Set(df, 0.5f), hn::Log2(df, hn::Max(rho2, hn::Set(df, 1e-20f))));
+  return hn::Mul(hn::Set(df, 0.5f), Log2OfPositive(hn::Max(rho2, hn::Set(df, 1e-20f))));
 }
 
 // GL_LINEAR_MIPMAP_LINEAR with the per-face bilinear above.

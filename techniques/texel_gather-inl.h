@@ -101,6 +101,11 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
     return VU{_mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1)};
   };
   return split(four(0), four(4));
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // 64-bit gathers with 32-bit indices: Highway's GatherIndex would widen each half of the indices
+  // first (a cross-lane shuffle per half).
+  return split(VU{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, 8)},
+               VU{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, 8)});
 #else
   const hn::Half<DI> dh;
   const hn::RepartitionToWide<DU> du64;
@@ -137,7 +142,7 @@ HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) 
   const VU upper{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, 4)};
   return {hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
 #else
-  return {GatherTexels(base, index), GatherTexels(base, hn::Add(index, hn::Set(DI(), 1)))};
+  return {GatherTexels(base, index), GatherTexels(base + 1, index)};
 #endif
 }
 
@@ -161,8 +166,9 @@ HWY_INLINE TexelPairRow GatherTexelPairRow(const uint64_t* HWY_RESTRICT base, VI
   return {VU{_mm256_unpacklo_epi64(lefts01, lefts23)}, VU{_mm256_unpackhi_epi64(lefts01, lefts23)},
           VU{_mm256_unpacklo_epi64(rights01, rights23)}, VU{_mm256_unpackhi_epi64(rights01, rights23)}};
 #else
+  // The right texels' words are the next ones: the same indices from base + 1, no add.
   const TexelPairs left = GatherTexelPairs(base, index);
-  const TexelPairs right = GatherTexelPairs(base, hn::Add(index, hn::Set(DI(), 1)));
+  const TexelPairs right = GatherTexelPairs(base + 1, index);
   return {left.first, left.second, right.first, right.second};
 #endif
 }

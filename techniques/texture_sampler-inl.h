@@ -12,7 +12,6 @@
 #endif
 
 #include <hwy/highway.h>
-#include <hwy/contrib/math/math-inl.h>
 
 #include "rasterizer/fragments-inl.h"
 #include "techniques/texel_gather-inl.h"
@@ -28,6 +27,27 @@ struct Rgba {
   VF r, g, b, a;
 };
 
+// log2 x for normal or infinite x > 0, within 4e-7 of it and exact on powers of two: the exponent,
+// plus t P(t) of the mantissa m = 1 + t reduced to [sqrt(1/2), sqrt(2)) (P: degree 6, least squares
+// weighted by |t|). Every texture sample waits on its LOD, and Highway's Log2 takes a division
+// and twice the instructions (a tenth of bench-sphere normal's functor went to it, perf on Zen 5).
+HWY_INLINE VF Log2OfPositive(VF x) {
+  const DF df;
+  const DI di;
+  const VI bits = hn::BitCast(di, x);
+  // Bits less those of sqrt(1/2): mantissas from sqrt(2) up carry into the next exponent.
+  const VI exponent = hn::ShiftRight<23>(hn::Sub(bits, hn::Set(di, 0x3F3504F3)));
+  const VF t = hn::Sub(hn::BitCast(df, hn::Sub(bits, hn::ShiftLeft<23>(exponent))), hn::Set(df, 1.0f));
+  VF p = hn::Set(df, 0.165215402841568f);
+  p = hn::MulAdd(p, t, hn::Set(df, -0.27091529965400696f));
+  p = hn::MulAdd(p, t, hn::Set(df, 0.2982420325279236f));
+  p = hn::MulAdd(p, t, hn::Set(df, -0.3592050075531006f));
+  p = hn::MulAdd(p, t, hn::Set(df, 0.48040422797203064f));
+  p = hn::MulAdd(p, t, hn::Set(df, -0.7213683724403381f));
+  p = hn::MulAdd(p, t, hn::Set(df, 1.442700982093811f));
+  return hn::MulAdd(t, p, hn::ConvertTo(df, exponent));
+}
+
 // GL's scale factor rho for textureGrad: the longer of the two footprint axes, in level-0 texels;
 // returns lambda = log2(rho), unclamped.
 HWY_INLINE VF TextureLod(const TextureView& t, VF dudx, VF dvdx, VF dudy, VF dvdy) {
@@ -35,8 +55,9 @@ HWY_INLINE VF TextureLod(const TextureView& t, VF dudx, VF dvdx, VF dudy, VF dvd
   const VF w = hn::Set(df, t.level_widthf[0]), h = hn::Set(df, t.level_heightf[0]);
   const VF ax = hn::Mul(dudx, w), ay = hn::Mul(dvdx, h), bx = hn::Mul(dudy, w), by = hn::Mul(dvdy, h);
   const VF rho2 = hn::Max(hn::MulAdd(ax, ax, hn::Mul(ay, ay)), hn::MulAdd(bx, bx, hn::Mul(by, by)));
-  // 0.5 log2(rho^2) = log2(rho); the tiny floor keeps log2 finite on constant coordinates.
-  return hn::Mul(hn::Set(df, 0.5f), hn::Log2(df, hn::Max(rho2, hn::Set(df, 1e-20f))));
+  // 0.5 log2(rho^2) = log2(rho); the tiny floor keeps log2 finite on constant coordinates (a NaN
+  // gives some finite lambda, which SelectMips clamps).
+  return hn::Mul(hn::Set(df, 0.5f), Log2OfPositive(hn::Max(rho2, hn::Set(df, 1e-20f))));
 }
 
 // Integer texel index i (as float) wrapped into [0, size) by the texture's wrap mode.
@@ -376,7 +397,7 @@ HWY_INLINE Rgba SampleAnisotropic(const TextureView& t, VF u, VF v, VF dudx, VF 
   VF n = hn::IfThenElse(hn::Gt(p_min, zero), hn::Min(hn::Ceil(hn::Div(p_max, hn::Max(p_min, hn::Set(df, 1e-30f)))), cap),
                         hn::IfThenElse(hn::Gt(p_max, zero), cap, one));
   n = hn::Min(hn::Max(n, one), cap);  // NaN -> 1
-  const VF lod = hn::Log2(df, hn::Max(hn::Div(p_max, n), hn::Set(df, 1e-20f)));
+  const VF lod = Log2OfPositive(hn::Max(hn::Div(p_max, n), hn::Set(df, 1e-20f)));
   const MipPair mips = SelectMips(t, lod);
   const VF inv_n1 = hn::Div(one, hn::Add(n, one));
   const int samples = static_cast<int>(hn::GetLane(hn::MaxOfLanes(df, n)));

@@ -12,6 +12,7 @@
 #define HWY_TARGET_INCLUDE "tests/techniques/height_search_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
+#include <hwy/contrib/math/math-inl.h>  // Sin, for the analytic height fields
 
 #include "techniques/height_search-inl.h"
 #include "techniques/surface_functor-inl.h"
