@@ -197,12 +197,24 @@ template <class Functor>
 HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const FragmentOutput& out, VF old_depth,
                            const size_t* quad_offset, size_t quads) {
   const DF df;
-  const hn::CappedTag<float, 4> dq;
   const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
   if (hn::AllFalse(df, w.write)) return;
-  alignas(64) float lanes[hn::MaxLanes(DF())];
   uint8_t bits[8] = {};
   hn::StoreMaskBits(df, w.write, bits);
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // Each quad's 128 bits straight from the register, under its four bits of the write mask (a
+  // masked store of no lane writes nothing), instead of through a store and reloads.
+  const __mmask8 quad_mask[4] = {static_cast<__mmask8>(bits[0] & 0xFu), static_cast<__mmask8>(bits[0] >> 4),
+                                 static_cast<__mmask8>(bits[1] & 0xFu), static_cast<__mmask8>(bits[1] >> 4)};
+  const auto store = [&](VF v, float* base) {
+    _mm_mask_storeu_ps(base + quad_offset[0], quad_mask[0], _mm512_castps512_ps128(v.raw));
+    if (quads > 1) _mm_mask_storeu_ps(base + quad_offset[1], quad_mask[1], _mm512_extractf32x4_ps(v.raw, 1));
+    if (quads > 2) _mm_mask_storeu_ps(base + quad_offset[2], quad_mask[2], _mm512_extractf32x4_ps(v.raw, 2));
+    if (quads > 3) _mm_mask_storeu_ps(base + quad_offset[3], quad_mask[3], _mm512_extractf32x4_ps(v.raw, 3));
+  };
+#else
+  const hn::CappedTag<float, 4> dq;
+  alignas(64) float lanes[hn::MaxLanes(DF())];
   const auto store = [&](VF v, float* base) {
     hn::Store(v, df, lanes);
     for (size_t q = 0; q < quads; ++q) {
@@ -211,6 +223,7 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
       StoreToTile(hn::Load(dq, lanes + 4 * q), hn::LoadMaskBits(dq, &quad_bits), dq, base + quad_offset[q]);
     }
   };
+#endif
   if (job.state.depth_write) store(w.depth, job.depth);
   if (!job.state.color_write) return;
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
