@@ -18,9 +18,19 @@
 namespace knurl {
 namespace {
 
-// Chunks binned before the tiles are drained: 8 per thread keeps both threads busy with uneven
-// chunks while bounding binned memory to a few dozen chunks.
-constexpr size_t kChunksPerWavePerThread = 8;
+// Chunks binned before the tiles are drained. Every wave ends at a barrier where a thread waits for
+// the other's last chunk or tile, so waves of many chunks lose less; but binned memory grows with
+// them (two waves' worth). 32 per thread up to 128 chunks a wave, at least 8 per thread: on
+// bench-sphere D (6.2 million micro-triangles, 2 threads) 32 per thread took 0.935x the frame of 8
+// per thread, for 67 MB of binned triangles instead of 17.5 (Zen 5, alternated, 4 rounds).
+constexpr size_t kMinChunksPerWavePerThread = 8;
+constexpr size_t kChunksPerWavePerThread = 32;
+constexpr size_t kChunksPerWaveCap = 128;
+
+size_t ChunksPerWave(int threads) {
+  const size_t t = static_cast<size_t>(threads);
+  return std::max(kMinChunksPerWavePerThread * t, std::min(kChunksPerWavePerThread * t, kChunksPerWaveCap));
+}
 
 struct ChunkRef {
   size_t draw;
@@ -79,7 +89,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       throw std::invalid_argument("draw has more than kMaxVaryings varyings");
     }
   }
-  const size_t wave_size = kChunksPerWavePerThread * static_cast<size_t>(threads_);
+  const size_t wave_size = ChunksPerWave(threads_);
   const float guard_band = GuardBandNdc(target.Width(), target.Height());
   const int tile_count = target.TileCount();
   // The arena may run the frame on one of its own threads.

@@ -17,7 +17,7 @@ TEST_CASE("the last triangle drawn wins across many waves at any thread count", 
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> coord(-20.0, 180.0);
   std::vector<ClipVertex> triangles;
-  const int count = 300;
+  const int count = 600;  // a chunk each: 5 waves or more at 8 threads (128 chunks a wave)
   for (int t = 0; t < count; ++t) {
     const float id = static_cast<float>(t + 1) / count;
     for (int k = 0; k < 3; ++k) triangles.push_back(ScreenVertex(coord(rng), coord(rng), w, h, 0.5f, 1.0f, {id, 0, 0, 1}));
