@@ -247,6 +247,14 @@ std::vector<float> QuadLod(const TextureView& texture, const std::vector<glm::ve
   return out;
 }
 
+std::vector<float> Log2s(const std::vector<float>& x) {
+  std::vector<float> out(x.size());
+  for (size_t i = 0; i < x.size(); i += hn::Lanes(DF())) {
+    StoreLanes(kn::Log2OfPositive(LoadLanes(x, i, [](float v) { return v; })), i, out, [](float& o, float y) { o = y; });
+  }
+  return out;
+}
+
 #else
 std::vector<SearchHit> Search(const DepthField&, const SearchConfig&, const std::vector<ViewRay>&) {
   return {};
@@ -280,6 +288,7 @@ std::vector<glm::vec4> Anisotropic(const TextureView&, const std::vector<glm::ve
   return {};
 }
 std::vector<float> QuadLod(const TextureView&, const std::vector<glm::vec2>&, const TextureView&) { return {}; }
+std::vector<float> Log2s(const std::vector<float>&) { return {}; }
 std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView&, const std::vector<glm::vec2>&,
                                                            const std::vector<float>&) {
   return {};
@@ -317,6 +326,7 @@ HWY_EXPORT(Trilinear);
 HWY_EXPORT(TrilinearPair);
 HWY_EXPORT(HeightBilinear);
 HWY_EXPORT(QuadLod);
+HWY_EXPORT(Log2s);
 HWY_EXPORT(Anisotropic);
 HWY_EXPORT(SearchDepthSamplesOf);
 
@@ -365,6 +375,7 @@ std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const st
                                             int max_aniso) {
   return HWY_DYNAMIC_DISPATCH(Anisotropic)(texture, uv, ddx, ddy, max_aniso);
 }
+std::vector<float> RunLog2OfPositive(const std::vector<float>& x) { return HWY_DYNAMIC_DISPATCH(Log2s)(x); }
 
 }  // namespace knurl::test
 #endif  // HWY_ONCE

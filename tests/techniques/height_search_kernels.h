@@ -109,4 +109,7 @@ std::vector<glm::vec4> RunSampleAnisotropic(const TextureView& texture, const st
 std::vector<float> RunQuadLod(const TextureView& texture, const std::vector<glm::vec2>& uv,
                               const TextureView& sized_like);
 
+// Log2OfPositive (the samplers' LOD log2) of each x.
+std::vector<float> RunLog2OfPositive(const std::vector<float>& x);
+
 }  // namespace knurl::test

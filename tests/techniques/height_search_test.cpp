@@ -763,6 +763,39 @@ TEST_CASE("SIMD TextureLod from quad derivatives equals the reference on a persp
   });
 }
 
+TEST_CASE("the samplers' log2 is within 4e-7 of log2 and exact on powers of two", "[height_search][sampler]") {
+  // Every octave the LODs reach (rho^2 from the 1e-20 floor up, and infinity), densely across each.
+  std::vector<float> x;
+  for (int e = -67; e <= 60; ++e) {
+    for (int k = 0; k < 512; ++k) x.push_back(std::ldexp(1.0f + k / 512.0f, e));
+  }
+  x.push_back(1e-20f);
+  x.push_back(std::nextafter(std::sqrt(2.0f), 0.0f));  // both sides of the mantissa's range split
+  x.push_back(std::sqrt(2.0f));
+  x.push_back(std::numeric_limits<float>::max());
+  ForEachTarget([&] {
+    const std::vector<float> log2s = RunLog2OfPositive(x);
+    REQUIRE(log2s.size() == x.size());
+    // Within 4e-7 of the mantissa's log2, plus the rounding of e + t P(t) to float (half a unit
+    // in the last place of the result: 3.8e-6 at |e| = 67).
+    int beyond = 0, inexact_powers = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      const double exact = std::log2(static_cast<double>(x[i]));
+      const float rounded = static_cast<float>(exact);
+      const double half_ulp = 0.5 * (std::nextafter(std::abs(rounded), std::numeric_limits<float>::infinity()) - std::abs(rounded));
+      const double error = std::abs(log2s[i] - exact);
+      worst = std::max(worst, error - half_ulp);
+      beyond += error > 4e-7 + half_ulp ? 1 : 0;
+      if (x[i] == std::exp2(std::round(exact)) && log2s[i] != static_cast<float>(std::round(exact))) ++inexact_powers;
+    }
+    INFO("largest error beyond half an ulp: " << worst);
+    CHECK(beyond == 0);
+    CHECK(inexact_powers == 0);
+    CHECK(RunLog2OfPositive({std::numeric_limits<float>::infinity()})[0] == 128.0f);
+  });
+}
+
 TEST_CASE("the LOD matches the analytic footprint: 4 texels per pixel is exactly level 2",
           "[height_search][sampler]") {
   const Texture texture = RandomTexture(36, WrapMode::kRepeat, ColorSpace::kLinear);
