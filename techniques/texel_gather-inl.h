@@ -86,11 +86,22 @@ HWY_INLINE VU GatherTexels(const uint32_t* HWY_RESTRICT base, VI index) {
 struct TexelPairs {
   VU first, second;
 };
-HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI index) {
+// The 32-bit halves of two vectors of 64-bit words (lanes 0 .. N/2-1, then the others).
+HWY_INLINE TexelPairs SplitWords(VU lower, VU upper) {
   const DU du;
-  const auto split = [&](VU lower, VU upper) {
-    return TexelPairs{hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
-  };
+  return {hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
+}
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// The 64-bit words at base + kScale * index[i] bytes, split: two 8-element gathers that take the
+// 32-bit index halves as they are (Highway's 64-bit GatherIndex would widen each half first, a
+// cross-lane shuffle per half).
+template <int kScale>
+HWY_INLINE TexelPairs GatherWordHalves(const void* HWY_RESTRICT base, VI index) {
+  return SplitWords(VU{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, kScale)},
+                    VU{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, kScale)});
+}
+#endif
+HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI index) {
 #if HWY_TARGET == HWY_AVX2
   alignas(32) int32_t at[8];
   StoreLaneIndices(index, at);
@@ -100,18 +111,16 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
     const __m128i b = _mm_insert_epi64(_mm_cvtsi64_si128(load(first + 2)), load(first + 3), 1);
     return VU{_mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1)};
   };
-  return split(four(0), four(4));
+  return SplitWords(four(0), four(4));
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  // 64-bit gathers with 32-bit indices: Highway's GatherIndex would widen each half of the indices
-  // first (a cross-lane shuffle per half).
-  return split(VU{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, 8)},
-               VU{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, 8)});
+  return GatherWordHalves<8>(base, index);
 #else
+  const DU du;
   const hn::Half<DI> dh;
   const hn::RepartitionToWide<DU> du64;
   const hn::RebindToSigned<decltype(du64)> di64;
-  return split(hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index)))),
-               hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index)))));
+  return SplitWords(hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::LowerHalf(dh, index)))),
+                    hn::BitCast(du, hn::GatherIndex(du64, base, hn::PromoteTo(di64, hn::UpperHalf(dh, index)))));
 #endif
 }
 
@@ -135,12 +144,10 @@ HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) 
   return {VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)))},
           VU{_mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)))}};
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  // Two 8-element gathers of 64-bit words at 4-byte scale (each lane's texel and the next), half
-  // the elements of two 16-element 32-bit gathers, then the words' halves split apart.
-  const DU du;
-  const VU lower{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, 4)};
-  const VU upper{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, 4)};
-  return {hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
+  // 64-bit words at 4-byte scale (each lane's texel and the next): half the elements of two
+  // 16-element 32-bit gathers.
+  const TexelPairs words = GatherWordHalves<4>(base, index);
+  return {words.first, words.second};
 #else
   return {GatherTexels(base, index), GatherTexels(base + 1, index)};
 #endif
