@@ -30,7 +30,8 @@ struct Rgba {
 // log2 x for normal or infinite x > 0, within 4e-7 of it and exact on powers of two: the exponent,
 // plus t P(t) of the mantissa m = 1 + t reduced to [sqrt(1/2), sqrt(2)) (P: degree 6, least squares
 // weighted by |t|). Every texture sample waits on its LOD, and Highway's Log2 takes a division
-// and twice the instructions (a tenth of bench-sphere normal's functor went to it, perf on Zen 5).
+// and twice the instructions (TextureLod, mostly that Log2, was a tenth of bench-sphere normal's
+// functor samples, perf on Zen 5).
 HWY_INLINE VF Log2OfPositive(VF x) {
   const DF df;
   const DI di;
