@@ -20,11 +20,12 @@ namespace {
 
 // Chunks binned before the tiles are drained. Every wave ends at a barrier where a thread waits for
 // the other's last chunk or tile, so waves of many chunks lose less; but binned memory grows with
-// them (two waves' worth). 32 per thread up to 128 chunks a wave, at least 8 per thread: on
+// them (two waves' worth). 64 per thread up to 128 chunks a wave, at least 8 per thread: on
 // bench-sphere D (6.2 million micro-triangles, 2 threads) 32 per thread took 0.935x the frame of 8
-// per thread, for 67 MB of binned triangles instead of 17.5 (Zen 5, alternated, 4 rounds).
+// per thread, for 67 MB of binned triangles instead of 17.5, and 64 per thread 0.955x the frame of
+// 32, for 110 MB (Zen 5, alternated, 4 and 10 rounds).
 constexpr size_t kMinChunksPerWavePerThread = 8;
-constexpr size_t kChunksPerWavePerThread = 32;
+constexpr size_t kChunksPerWavePerThread = 64;
 constexpr size_t kChunksPerWaveCap = 128;
 
 size_t ChunksPerWave(int threads) {
