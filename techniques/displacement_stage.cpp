@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "techniques/height_points.h"
+#include "techniques/micro_vertex_displacement.h"
 #include "techniques/patch_interpolation.h"
 #include "techniques/patch_tessellation.h"
 
@@ -254,11 +255,10 @@ bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) 
 
 namespace {
 
-// Interpolated varyings of a micro-vertex (and, for surface normals, of the uv gradients), then
-// displaced: position += n (h scale + bias).
+// Interpolated varyings of a micro-vertex (and, for surface normals, of the uv gradients); the
+// displacement itself is DisplaceAlongNormals's.
 struct MicroVertexBuilder {
   const SurfaceVertices& vertices;
-  const glm::mat4& view_projection;
   const std::vector<glm::vec3>& grad_u;  // empty: no surface normals
   const std::vector<glm::vec3>& grad_v;
 
@@ -282,13 +282,6 @@ struct MicroVertexBuilder {
     const glm::vec3 n(v.varyings[kVaryingNormal], v.varyings[kVaryingNormal + 1], v.varyings[kVaryingNormal + 2]);
     const float len = glm::length(n);
     return len > 0.0f ? n / len : glm::vec3(0.0f);
-  }
-  void Displace(float offset, ClipVertex& v) const {
-    const glm::vec3 n = UnitNormal(v);
-    glm::vec3 p(v.varyings[kVaryingPosition], v.varyings[kVaryingPosition + 1], v.varyings[kVaryingPosition + 2]);
-    p += n * offset;
-    v.varyings[kVaryingPosition] = p.x, v.varyings[kVaryingPosition + 1] = p.y, v.varyings[kVaryingPosition + 2] = p.z;
-    v.clip = view_projection * glm::vec4(p, 1.0f);
   }
   static void SetNormal(const glm::vec3& n, ClipVertex& v) {
     v.varyings[kVaryingNormal] = n.x, v.varyings[kVaryingNormal + 1] = n.y, v.varyings[kVaryingNormal + 2] = n.z;
@@ -522,7 +515,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   const int inner = plan.inner;
   const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
-  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
+  const MicroVertexBuilder builder{vertices_, grad_u_, grad_v_};
   // Height mip: the bench's fixed level, or the level whose texel matches the micro-edge. Every
   // shared point must be displaced the same from both sides, so the level comes from what the
   // neighbours share: an edge's own uv length and level for its points, level 0 for corners, the
@@ -648,16 +641,15 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
 
 void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
                                                    std::vector<ClipVertex>& vertices) const {
-  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
   SampleHeights(one_lod, surface_normals, heights);
+  DisplaceAlongNormals(heights.height.data(), settings_.scale, settings_.bias, view_projection_, kVaryingPosition,
+                       kVaryingNormal, vertices.data(), vertices.size());
+  if (!surface_normals) return;
   for (size_t i = 0; i < vertices.size(); ++i) {
     ClipVertex& v = vertices[i];
-    builder.Displace(heights.height[i] * settings_.scale + settings_.bias, v);
-    if (surface_normals) {
-      builder.SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), heights.grad_u[i], heights.grad_v[i],
-                                      heights.slope_u[i], heights.slope_v[i]),
-                        v);
-    }
+    MicroVertexBuilder::SetNormal(SurfaceNormal(MicroVertexBuilder::UnitNormal(v), heights.grad_u[i],
+                                                heights.grad_v[i], heights.slope_u[i], heights.slope_v[i]),
+                                  v);
   }
 }
 
@@ -676,7 +668,7 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   const int level = plans_[triangles_.size() / 3 + patch].inner;
   const PatchTessellation& pattern = tls_patterns.Quad(level);
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
-  const MicroVertexBuilder builder{vertices_, view_projection_, grad_u_, grad_v_};
+  const MicroVertexBuilder builder{vertices_, grad_u_, grad_v_};
   const float lod = settings_.height_lod >= 0.0f ? settings_.height_lod : 0.0f;
   const size_t count = pattern.points.size();
   vertices.resize(count);
