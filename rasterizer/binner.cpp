@@ -80,14 +80,13 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
   constexpr uint32_t kNotProjectable = 0x80;
   outcodes_.resize(vertices.size());
   projected_.resize(vertices.size());
-  fixed_x_.resize(vertices.size());
-  fixed_y_.resize(vertices.size());
+  fixed_xy_.resize(2 * vertices.size());
   ProjectVertices(vertices, config_.viewport, config_.guard_band, kNotProjectable,
-                  {outcodes_.data(), projected_.data(), fixed_x_.data(), fixed_y_.data()});
+                  {outcodes_.data(), projected_.data(), fixed_xy_.data()});
   const size_t triangle_count = triangles.size() / 3;
   submitted_ += triangle_count;
   kept_.resize(triangle_count);
-  const size_t kept = FilterTriangles({fixed_x_.data(), fixed_y_.data(), triangles.data(),
+  const size_t kept = FilterTriangles({fixed_xy_.data(), triangles.data(),
                                        triangle_count, config_.viewport, config_.cull},
                                       kept_.data());
   for (size_t k = 0; k < kept; ++k) {

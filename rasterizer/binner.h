@@ -46,7 +46,7 @@ class Binner {
   template <class SetupFn>
   void SetupAndBinWith(SetupFn setup);
   std::vector<ScreenVertex> projected_;
-  std::vector<int32_t> fixed_x_, fixed_y_;  // projected_ positions as the triangle filter reads them
+  std::vector<int32_t> fixed_xy_;  // projected_ positions as the triangle filter reads them
   std::vector<uint32_t> outcodes_;
   std::vector<uint32_t> kept_;  // triangles of an indexed batch past the filter
 

@@ -22,6 +22,22 @@ HWY_INLINE uint64_t LoadLaneBits(const uint8_t* bits) {
   return lanes;
 }
 
+// The positions of the vertices `index` (x at 2i, y at 2i + 1).
+template <class VI>
+HWY_INLINE void GatherPositions(const int32_t* HWY_RESTRICT xy, VI index, VI& x, VI& y) {
+  const hn::DFromV<VI> di;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // Each vertex's x and y as one 64-bit element: two 8-element gathers instead of two of 16 (a
+  // gather costs per element), split into the even and odd 32-bit lanes.
+  const VI lower{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), xy, 8)};
+  const VI upper{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), xy, 8)};
+  x = hn::ConcatEven(di, upper, lower), y = hn::ConcatOdd(di, upper, lower);
+#else
+  const VI twice = hn::Add(index, index);
+  x = hn::GatherIndex(di, xy, twice), y = hn::GatherIndex(di, xy + 1, twice);
+#endif
+}
+
 size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
   const hn::ScalableTag<int32_t> di;
   const hn::RebindToUnsigned<decltype(di)> du;
@@ -36,9 +52,8 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     hn::Vec<decltype(du)> ia, ib, ic;
     hn::LoadInterleaved3(du, in.indices + 3 * t, ia, ib, ic);
     const VI a = hn::BitCast(di, ia), b = hn::BitCast(di, ib), c = hn::BitCast(di, ic);
-    const VI x0 = hn::GatherIndex(di, in.x, a), y0 = hn::GatherIndex(di, in.y, a);
-    const VI x1 = hn::GatherIndex(di, in.x, b), y1 = hn::GatherIndex(di, in.y, b);
-    const VI x2 = hn::GatherIndex(di, in.x, c), y2 = hn::GatherIndex(di, in.y, c);
+    VI x0, y0, x1, y1, x2, y2;
+    GatherPositions(in.xy, a, x0, y0), GatherPositions(in.xy, b, x1, y1), GatherPositions(in.xy, c, x2, y2);
     const MI unprojected = hn::Or(hn::Or(hn::Eq(x0, unprojected_x), hn::Eq(x1, unprojected_x)), hn::Eq(x2, unprojected_x));
     const VI dx1 = hn::Sub(x1, x0), dy1 = hn::Sub(y1, y0), dx2 = hn::Sub(x2, x0), dy2 = hn::Sub(y2, y0);
     const VI longest = hn::Max(hn::Max(hn::Abs(dx1), hn::Abs(dy1)), hn::Max(hn::Abs(dx2), hn::Abs(dy2)));

@@ -13,14 +13,15 @@
 
 namespace knurl {
 
-// Marks, in TriangleFilterInput::x, a vertex with a clip outcode (outside a clip plane, or not
+// Marks, in TriangleFilterInput::xy's x, a vertex with a clip outcode (outside a clip plane, or not
 // projectable): one compare instead of a third gather per vertex (gathers are most of the filter's
 // time on AVX2). Projected positions are inside the guard band, far from it.
 constexpr int32_t kUnprojectedX = INT32_MIN;
 
 struct TriangleFilterInput {
-  const int32_t* x;         // per vertex: snapped sub-pixel position (ScreenVertex x, y), or
-  const int32_t* y;         // kUnprojectedX where the vertex has an outcode
+  // Per vertex, x at 2i and y at 2i + 1 (one 64-bit gather element): snapped sub-pixel position
+  // (ScreenVertex x, y), or kUnprojectedX (and 0) where the vertex has an outcode.
+  const int32_t* xy;
   const uint32_t* indices;  // three per triangle
   size_t triangle_count;
   Viewport viewport;

@@ -29,8 +29,8 @@ void ProjectOne(const ClipVertex& v, const Viewport& viewport, float guard_band,
   if (code == 0 && !ProjectVertex(v, viewport, out.projected[i])) code = not_projectable;
   out.outcodes[i] = code;
   // Projected positions are inside the guard band (|x| < 2^23), so they fit int32.
-  out.fixed_x[i] = code == 0 ? static_cast<int32_t>(out.projected[i].x) : kUnprojectedX;
-  out.fixed_y[i] = code == 0 ? static_cast<int32_t>(out.projected[i].y) : 0;
+  out.fixed_xy[2 * i] = code == 0 ? static_cast<int32_t>(out.projected[i].x) : kUnprojectedX;
+  out.fixed_xy[2 * i + 1] = code == 0 ? static_cast<int32_t>(out.projected[i].y) : 0;
 }
 
 }  // namespace
@@ -115,7 +115,7 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
     hn::Store(inv_w, dd, inverse_w);
     for (size_t k = 0; k < lanes; ++k) {
       out.outcodes[i + k] = static_cast<uint32_t>(codes[k]);
-      out.fixed_x[i + k] = fx[k], out.fixed_y[i + k] = fy[k];
+      out.fixed_xy[2 * (i + k)] = fx[k], out.fixed_xy[2 * (i + k) + 1] = fy[k];
       if (codes[k] == 0) out.projected[i + k] = {fx[k], fy[k], depth[k], inverse_w[k], vertices[i + k].varyings.data()};
     }
   }

@@ -16,8 +16,8 @@ namespace knurl {
 struct ProjectedVertices {
   uint32_t* outcodes;       // ClipOutcode, or `not_projectable` where ProjectVertex refuses
   ScreenVertex* projected;  // ProjectVertex's result where the outcode is 0
-  int32_t* fixed_x;         // projected x, y where the outcode is 0, else kUnprojectedX
-  int32_t* fixed_y;         // (rasterizer/triangle_filter.h) and 0
+  int32_t* fixed_xy;        // x at 2i, y at 2i + 1: projected x, y where the outcode is 0, else
+                            // kUnprojectedX (rasterizer/triangle_filter.h) and 0
 };
 
 void ProjectVertices(std::span<const ClipVertex> vertices, const Viewport& viewport, float guard_band,

@@ -33,7 +33,7 @@ bool MayCoverAPixel(const ScreenVertex& v0, const ScreenVertex& v1, const Screen
 
 struct Batch {
   std::vector<ScreenVertex> vertices;
-  std::vector<int32_t> x, y;
+  std::vector<int32_t> xy;  // x, y per vertex
   std::vector<uint32_t> outcodes, indices;
 };
 
@@ -57,8 +57,8 @@ Batch RandomBatch(std::mt19937& rng, size_t triangles, double spread, const View
       b.indices.push_back(static_cast<uint32_t>(b.vertices.size()));
       b.vertices.push_back(v);
       b.outcodes.push_back(coin(rng) == 1 ? 4u : 0u);
-      b.x.push_back(b.outcodes.back() != 0 ? kUnprojectedX : static_cast<int32_t>(v.x));
-      b.y.push_back(b.outcodes.back() != 0 ? 0 : static_cast<int32_t>(v.y));
+      b.xy.push_back(b.outcodes.back() != 0 ? kUnprojectedX : static_cast<int32_t>(v.x));
+      b.xy.push_back(b.outcodes.back() != 0 ? 0 : static_cast<int32_t>(v.y));
     }
   }
   // Reuse earlier vertices now and then, as a mesh does (also degenerate, repeated indices).
@@ -71,7 +71,7 @@ Batch RandomBatch(std::mt19937& rng, size_t triangles, double spread, const View
 std::vector<uint32_t> Filter(const Batch& b, const Viewport& viewport, CullMode cull) {
   std::vector<uint32_t> kept(b.indices.size() / 3);
   const size_t count =
-      FilterTriangles({b.x.data(), b.y.data(), b.indices.data(), kept.size(), viewport, cull},
+      FilterTriangles({b.xy.data(), b.indices.data(), kept.size(), viewport, cull},
                       kept.data());
   kept.resize(count);
   return kept;

@@ -60,18 +60,19 @@ TEST_CASE("SIMD vertex projection equals ClipOutcode and ProjectVertex on every 
     ForEachTarget([&] {
       std::vector<uint32_t> got_codes(n, 99);
       std::vector<ScreenVertex> got(n);
-      std::vector<int32_t> fx(n, 99), fy(n, 99);
-      ProjectVertices(vertices, viewport, guard_band, kNotProjectable, {got_codes.data(), got.data(), fx.data(), fy.data()});
+      std::vector<int32_t> xy(2 * n, 99);
+      ProjectVertices(vertices, viewport, guard_band, kNotProjectable, {got_codes.data(), got.data(), xy.data()});
       int differing = 0;
       for (size_t i = 0; i < n; ++i) {
+        const int32_t fx = xy[2 * i], fy = xy[2 * i + 1];
         bool same = got_codes[i] == codes[i];
         if (codes[i] == 0) {
           same = same && got[i].x == projected[i].x && got[i].y == projected[i].y &&
                  std::memcmp(&got[i].z, &projected[i].z, sizeof(double)) == 0 &&
                  std::memcmp(&got[i].inv_w, &projected[i].inv_w, sizeof(double)) == 0 &&
-                 got[i].varyings == vertices[i].varyings.data() && fx[i] == projected[i].x && fy[i] == projected[i].y;
+                 got[i].varyings == vertices[i].varyings.data() && fx == projected[i].x && fy == projected[i].y;
         } else {
-          same = same && fx[i] == kUnprojectedX && fy[i] == 0;
+          same = same && fx == kUnprojectedX && fy == 0;
         }
         differing += !same;
       }
