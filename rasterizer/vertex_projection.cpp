@@ -51,6 +51,8 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
   static_assert(sizeof(ClipVertex) % sizeof(float) == 0, "ClipVertex is gathered as floats");
 #if HWY_TARGET == HWY_AVX2
   static_assert(kMaxLanes == 4, "AVX2 projects four vertices at a time");
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  static_assert(kMaxLanes == 8, "AVX-512 projects eight vertices at a time");
 #else
   const VI gather = hn::Mul(hn::Iota(di, 0), hn::Set(di, kStride));
 #endif
@@ -76,6 +78,19 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
     __m128 r2 = _mm_loadu_ps(clip + 2 * kStride), r3 = _mm_loadu_ps(clip + 3 * kStride);
     _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
     const VF x{r0}, y{r1}, z{r2}, w{r3};
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    // Eight vertices (eight float lanes beside eight doubles): vertex k's (x, y, z, w) in the lower
+    // half of row k and vertex k + 4's in its upper half, transposed half by half — sixteen loads and
+    // shuffles instead of four 8-element gathers (half of them cost as much on Zen 5).
+    const auto row = [&](int k) {
+      return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(clip + k * kStride)),
+                                  _mm_loadu_ps(clip + (k + 4) * kStride), 1);
+    };
+    const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
+    const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
+    const VF x{_mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0))}, y{_mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2))};
+    const VF z{_mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0))}, w{_mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2))};
 #else
     const VF x = hn::GatherIndex(df, clip, gather), y = hn::GatherIndex(df, clip + 1, gather);
     const VF z = hn::GatherIndex(df, clip + 2, gather), w = hn::GatherIndex(df, clip + 3, gather);
