@@ -642,8 +642,9 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
 void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_normals, MicroVertexHeights& heights,
                                                    std::vector<ClipVertex>& vertices) const {
   SampleHeights(one_lod, surface_normals, heights);
+  static_assert(kVaryingNormal == kVaryingPosition + 3, "DisplaceAlongNormals reads the normal after the position");
   DisplaceAlongNormals(heights.height.data(), settings_.scale, settings_.bias, view_projection_, kVaryingPosition,
-                       kVaryingNormal, vertices.data(), vertices.size());
+                       vertices.data(), vertices.size());
   if (!surface_normals) return;
   for (size_t i = 0; i < vertices.size(); ++i) {
     ClipVertex& v = vertices[i];

@@ -15,21 +15,57 @@ namespace knurl {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+#if HWY_TARGET != HWY_SCALAR
+using DF = hn::ScalableTag<float>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<hn::RebindToSigned<DF>>;
+
+// Floats `first` and first + 1 of the records at base + offsets[j] (one record per lane), and
+// their write-back. On AVX-512 both are one 64-bit element per record: two 8-element gathers or
+// scatters instead of two of 16 (they cost per element), split or paired by lane permutes.
+HWY_INLINE void GatherPair(const float* HWY_RESTRICT base, VI offsets, int32_t first, VF& a, VF& b) {
+  const DF df;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  const VF lower{_mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_castsi512_si256(offsets.raw), base + first, 4))};
+  const VF upper{_mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(offsets.raw, 1), base + first, 4))};
+  a = hn::ConcatEven(df, upper, lower), b = hn::ConcatOdd(df, upper, lower);
+#else
+  const VI at = hn::Add(offsets, hn::Set(hn::RebindToSigned<DF>(), first));
+  a = hn::GatherIndex(df, base, at), b = hn::GatherIndex(df, base + 1, at);
+#endif
+}
+HWY_INLINE void ScatterPair(VF a, VF b, float* HWY_RESTRICT base, VI offsets, int32_t first) {
+  const DF df;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // (a_j, b_j) for lanes 0..7, then 8..15.
+  const __m512i lower_pairs = _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
+  const __m512i upper_pairs = _mm512_add_epi32(lower_pairs, _mm512_set1_epi32(8));
+  _mm512_i32scatter_epi64(base + first, _mm512_castsi512_si256(offsets.raw),
+                          _mm512_castps_si512(_mm512_permutex2var_ps(a.raw, lower_pairs, b.raw)), 4);
+  _mm512_i32scatter_epi64(base + first, _mm512_extracti64x4_epi64(offsets.raw, 1),
+                          _mm512_castps_si512(_mm512_permutex2var_ps(a.raw, upper_pairs, b.raw)), 4);
+#else
+  const VI at = hn::Add(offsets, hn::Set(hn::RebindToSigned<DF>(), first));
+  hn::ScatterIndex(a, df, base, at), hn::ScatterIndex(b, df, base + 1, at);
+#endif
+}
+#endif
+
 void DisplaceAlongNormalsImpl(const float* HWY_RESTRICT heights, float scale, float bias,
-                              const glm::mat4& view_projection, int position, int normal, ClipVertex* vertices,
-                              size_t count) {
+                              const glm::mat4& view_projection, int position, ClipVertex* vertices, size_t count) {
+  const int normal = position + 3;
   size_t i = 0;
 #if HWY_TARGET != HWY_SCALAR
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
-  using VF = hn::Vec<decltype(df)>;
+  const DF df;
+  const hn::RebindToSigned<DF> di;
   const size_t lanes = hn::Lanes(df);
   constexpr int32_t kStride = sizeof(ClipVertex) / sizeof(float);
   static_assert(sizeof(ClipVertex) % sizeof(float) == 0, "ClipVertex is gathered as floats");
   // Lane j reads and writes vertex i + j: its floats at (i + j) * kStride + offset.
-  const auto offsets = hn::Mul(hn::Iota(di, 0), hn::Set(di, kStride));
-  const int32_t position_at = static_cast<int32_t>(offsetof(ClipVertex, varyings) / sizeof(float)) + position;
-  const int32_t normal_at = static_cast<int32_t>(offsetof(ClipVertex, varyings) / sizeof(float)) + normal;
+  const VI offsets = hn::Mul(hn::Iota(di, 0), hn::Set(di, kStride));
+  constexpr int32_t kVaryingsAt = offsetof(ClipVertex, varyings) / sizeof(float);
+  constexpr int32_t kClipAt = offsetof(ClipVertex, clip) / sizeof(float);
+  const int32_t position_at = kVaryingsAt + position;
   VF m[4][4];
   for (int c = 0; c < 4; ++c) {
     for (int r = 0; r < 4; ++r) m[c][r] = hn::Set(df, view_projection[c][r]);
@@ -37,24 +73,24 @@ void DisplaceAlongNormalsImpl(const float* HWY_RESTRICT heights, float scale, fl
   const VF zero = hn::Zero(df), vscale = hn::Set(df, scale), vbias = hn::Set(df, bias);
   for (; i + lanes <= count; i += lanes) {
     float* const base = reinterpret_cast<float*>(vertices + i);
-    const auto at = [&](int32_t first) { return hn::Add(offsets, hn::Set(di, first)); };
-    const VF nx = hn::GatherIndex(df, base, at(normal_at)), ny = hn::GatherIndex(df, base, at(normal_at + 1));
-    const VF nz = hn::GatherIndex(df, base, at(normal_at + 2));
+    // The position and the normal after it: three pairs of floats.
+    VF px, py, pz, nx, ny, nz;
+    GatherPair(base, offsets, position_at, px, py);
+    GatherPair(base, offsets, position_at + 2, pz, nx);
+    GatherPair(base, offsets, position_at + 4, ny, nz);
     const VF len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(nx, nx), hn::Mul(ny, ny)), hn::Mul(nz, nz)));
     const auto has_length = hn::Gt(len, zero);
     const VF o = hn::Add(hn::Mul(hn::LoadU(df, heights + i), vscale), vbias);
-    const auto moved = [&](VF n, int32_t first) {
-      const VF p = hn::GatherIndex(df, base, at(first));
-      return hn::Add(p, hn::Mul(hn::IfThenElseZero(has_length, hn::Div(n, len)), o));
-    };
-    const VF px = moved(nx, position_at), py = moved(ny, position_at + 1), pz = moved(nz, position_at + 2);
-    hn::ScatterIndex(px, df, base, at(position_at));
-    hn::ScatterIndex(py, df, base, at(position_at + 1));
-    hn::ScatterIndex(pz, df, base, at(position_at + 2));
+    const auto moved = [&](VF p, VF n) { return hn::Add(p, hn::Mul(hn::IfThenElseZero(has_length, hn::Div(n, len)), o)); };
+    px = moved(px, nx), py = moved(py, ny), pz = moved(pz, nz);
+    VF clip[4];
     for (int r = 0; r < 4; ++r) {
-      const VF clip = hn::Add(hn::Add(hn::Mul(m[0][r], px), hn::Mul(m[1][r], py)), hn::Add(hn::Mul(m[2][r], pz), m[3][r]));
-      hn::ScatterIndex(clip, df, base, at(static_cast<int32_t>(offsetof(ClipVertex, clip) / sizeof(float)) + r));
+      clip[r] = hn::Add(hn::Add(hn::Mul(m[0][r], px), hn::Mul(m[1][r], py)), hn::Add(hn::Mul(m[2][r], pz), m[3][r]));
     }
+    ScatterPair(px, py, base, offsets, position_at);
+    hn::ScatterIndex(pz, df, base, hn::Add(offsets, hn::Set(di, position_at + 2)));
+    ScatterPair(clip[0], clip[1], base, offsets, kClipAt);
+    ScatterPair(clip[2], clip[3], base, offsets, kClipAt + 2);
   }
 #endif
   // The last vertices, one at a time: the same operations on scalars.
@@ -86,9 +122,8 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(DisplaceAlongNormalsImpl);
 void DisplaceAlongNormals(const float* heights, float scale, float bias, const glm::mat4& view_projection,
-                          int position, int normal, ClipVertex* vertices, size_t count) {
-  HWY_DYNAMIC_DISPATCH(DisplaceAlongNormalsImpl)(heights, scale, bias, view_projection, position, normal, vertices,
-                                                 count);
+                          int position, ClipVertex* vertices, size_t count) {
+  HWY_DYNAMIC_DISPATCH(DisplaceAlongNormalsImpl)(heights, scale, bias, view_projection, position, vertices, count);
 }
 }  // namespace knurl
 #endif

@@ -13,14 +13,14 @@
 
 namespace knurl {
 
-// For each i < count, with p = varyings[position .. position + 2], n = varyings[normal .. normal + 2]
-// of vertices[i] and o = heights[i] * scale + bias:
+// For each i < count, with p = varyings[position .. position + 2] and the normal after it,
+// n = varyings[position + 3 .. position + 5], of vertices[i] and o = heights[i] * scale + bias:
 //   len = sqrt((n.x n.x + n.y n.y) + n.z n.z), u = len > 0 ? n / len : 0 (a division per component),
 //   p' = p + u o (component-wise), written back to the position varyings, and
 //   clip = (m0 p'.x + m1 p'.y) + (m2 p'.z + m3), m_j the columns of view_projection (GLM's
 //   mat4 * vec4 with w = 1).
 // The other varyings are left alone.
 void DisplaceAlongNormals(const float* heights, float scale, float bias, const glm::mat4& view_projection,
-                          int position, int normal, ClipVertex* vertices, size_t count);
+                          int position, ClipVertex* vertices, size_t count);
 
 }  // namespace knurl

@@ -16,7 +16,7 @@
 namespace knurl::test {
 namespace {
 
-constexpr int kPosition = 0, kNormal = 3;
+constexpr int kPosition = 2, kNormal = kPosition + 3;  // not at the start: offsets are exercised
 
 // The header's formulas, one rounding per statement (a build that contracts multiply-adds must not
 // fuse them here either).
@@ -65,7 +65,7 @@ TEST_CASE("SIMD displacement of micro-vertices equals the scalar sums on every t
     for (size_t i = 0; i < count; ++i) expected[i] = DisplacedReference(vertices[i], heights[i], scale, bias, view_projection);
     ForEachTarget([&] {
       std::vector<ClipVertex> out = vertices;
-      DisplaceAlongNormals(heights.data(), scale, bias, view_projection, kPosition, kNormal, out.data(), count);
+      DisplaceAlongNormals(heights.data(), scale, bias, view_projection, kPosition, out.data(), count);
       int differing = 0;
       for (size_t i = 0; i < count; ++i) differing += std::memcmp(&out[i], &expected[i], sizeof(ClipVertex)) != 0;
       CHECK(differing == 0);
