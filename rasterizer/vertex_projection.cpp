@@ -80,8 +80,8 @@ void ProjectVerticesImpl(std::span<const ClipVertex> vertices, const Viewport& v
     const VF x{r0}, y{r1}, z{r2}, w{r3};
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
     // Eight vertices (eight float lanes beside eight doubles): vertex k's (x, y, z, w) in the lower
-    // half of row k and vertex k + 4's in its upper half, transposed half by half — sixteen loads and
-    // shuffles instead of four 8-element gathers (half of them cost as much on Zen 5).
+    // half of row k and vertex k + 4's in its upper half, transposed half by half — eight loads,
+    // four inserts and eight shuffles instead of four 8-element gathers (bench-sphere D 0.98x).
     const auto row = [&](int k) {
       return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(clip + k * kStride)),
                                   _mm_loadu_ps(clip + (k + 4) * kStride), 1);

@@ -35,7 +35,6 @@ HWY_INLINE void GatherPair(const float* HWY_RESTRICT base, VI offsets, int32_t f
 #endif
 }
 HWY_INLINE void ScatterPair(VF a, VF b, float* HWY_RESTRICT base, VI offsets, int32_t first) {
-  const DF df;
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
   // (a_j, b_j) for lanes 0..7, then 8..15.
   const __m512i lower_pairs = _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
@@ -45,6 +44,7 @@ HWY_INLINE void ScatterPair(VF a, VF b, float* HWY_RESTRICT base, VI offsets, in
   _mm512_i32scatter_epi64(base + first, _mm512_extracti64x4_epi64(offsets.raw, 1),
                           _mm512_castps_si512(_mm512_permutex2var_ps(a.raw, upper_pairs, b.raw)), 4);
 #else
+  const DF df;
   const VI at = hn::Add(offsets, hn::Set(hn::RebindToSigned<DF>(), first));
   hn::ScatterIndex(a, df, base, at), hn::ScatterIndex(b, df, base + 1, at);
 #endif
