@@ -68,21 +68,44 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     const VI max_x = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(x0, x1), x2), half)), last_x);
     const VI max_y = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(y0, y1), y2), half)), last_y);
     const MI empty = hn::Or(hn::Gt(min_x, max_x), hn::Gt(min_y, max_y));
-    const MI one_pixel = hn::And(hn::Eq(min_x, max_x), hn::Eq(min_y, max_y));
     // Positive orientation (y down): a front-facing triangle's v1 and v2 trade places.
     const VI p1x = hn::IfThenElse(front, x2, x1), p1y = hn::IfThenElse(front, y2, y1);
     const VI p2x = hn::IfThenElse(front, x1, x2), p2y = hn::IfThenElse(front, y1, y2);
-    // The box's pixel centre, sub-pixel units.
+    // The box's first pixel centre, sub-pixel units.
     const VI cx = hn::Add(hn::ShiftLeft<8>(min_x), half), cy = hn::Add(hn::ShiftLeft<8>(min_y), half);
-    // EdgeFrom(p, q) at the centre: (py - qy)(cx - px) + (qx - px)(cy - py) - (top-left ? 0 : 1).
-    const auto inside = [&](VI px, VI py, VI qx, VI qy) {
+    // EdgeFrom(p, q) at that centre, (py - qy)(cx - px) + (qx - px)(cy - py) less the top-left bias
+    // (covered iff >= 0), and its steps to the next centre right and below (a 256, b 256).
+    struct EdgeAtCentre {
+      VI value, step_x, step_y;
+    };
+    const auto edge = [&](VI px, VI py, VI qx, VI qy) {
       const VI ea = hn::Sub(py, qy), eb = hn::Sub(qx, px);
       const MI top_left = hn::Or(hn::Gt(ea, zero), hn::And(hn::Eq(ea, zero), hn::Gt(eb, zero)));
       const VI value = hn::Add(hn::Mul(ea, hn::Sub(cx, px)), hn::Mul(eb, hn::Sub(cy, py)));
-      return hn::Gt(hn::Sub(value, hn::IfThenZeroElse(top_left, one)), hn::Set(di, -1));
+      return EdgeAtCentre{hn::Sub(value, hn::IfThenZeroElse(top_left, one)), hn::ShiftLeft<8>(ea), hn::ShiftLeft<8>(eb)};
     };
-    const MI covers = hn::And(hn::And(inside(x0, y0, p1x, p1y), inside(p1x, p1y, p2x, p2y)), inside(p2x, p2y, x0, y0));
-    const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(one_pixel), covers));
+    const EdgeAtCentre edges[3] = {edge(x0, y0, p1x, p1y), edge(p1x, p1y, p2x, p2y), edge(p2x, p2y, x0, y0)};
+    const VI minus_one = hn::Set(di, -1);
+    const auto covers_centre = [&](bool right, bool below) {
+      MI all = hn::FirstN(di, n);
+      for (const EdgeAtCentre& e : edges) {
+        VI value = e.value;
+        if (right) value = hn::Add(value, e.step_x);
+        if (below) value = hn::Add(value, e.step_y);
+        all = hn::And(all, hn::Gt(value, minus_one));
+      }
+      return all;
+    };
+    // A box of up to 2x2 pixels: every centre in it tested, as setup tests it (larger boxes are
+    // left to setup; most micro-triangles' boxes hold one centre or two).
+    const VI span_x = hn::Sub(max_x, min_x), span_y = hn::Sub(max_y, min_y);
+    const MI wide = hn::Gt(span_x, zero), tall = hn::Gt(span_y, zero);
+    const MI tested = hn::And(hn::Lt(span_x, hn::Set(di, 2)), hn::Lt(span_y, hn::Set(di, 2)));
+    MI covers = covers_centre(false, false);
+    covers = hn::Or(covers, hn::And(wide, covers_centre(true, false)));
+    covers = hn::Or(covers, hn::And(tall, covers_centre(false, true)));
+    covers = hn::Or(covers, hn::And(hn::And(wide, tall), covers_centre(true, true)));
+    const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(tested), covers));
     const MI keep = hn::Or(hn::Or(unprojected, large), drawable);
     // The kept lanes' numbers one bit at a time: about one lane in ten survives on diced patches,
     // and Highway 1.0's AVX2 Compress copied its 1 KB table onto the stack on every call (a quarter

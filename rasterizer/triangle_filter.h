@@ -1,7 +1,7 @@
 // The first look at an indexed batch of projected triangles (a diced patch: hundreds of
 // micro-triangles, most smaller than a pixel), 16 at a time in SIMD: drops those that triangle
-// setup would reject for their own sake — zero area, culled, no pixel centre in the box, or a
-// one-pixel box whose centre they miss — without its branches, so setup sees only the few that may
+// setup would reject for their own sake — zero area, culled, no pixel centre in the box, or a box
+// of up to 2x2 pixels none of whose centres they cover — without its branches, so setup sees only the few that may
 // draw. It keeps, for setup to decide, triangles with an edge of 8 pixels or more (it decides in
 // int32) and the last triangles of a batch that fill no whole vector.
 #pragma once

@@ -15,7 +15,7 @@ namespace knurl::test {
 namespace {
 
 // Setup's cheap rejections, one triangle at a time: zero area, culled, no pixel centre in the box,
-// or a one-pixel box whose centre the triangle misses.
+// or a box of up to 2x2 pixels none of whose centres the triangle covers.
 bool MayCoverAPixel(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2, const Viewport& viewport,
                     CullMode cull) {
   const int64_t area2 = DoubleArea(v0, v1, v2);
@@ -23,12 +23,19 @@ bool MayCoverAPixel(const ScreenVertex& v0, const ScreenVertex& v1, const Screen
   if (area2 == 0 || (cull == CullMode::kBack && !front) || (cull == CullMode::kFront && front)) return false;
   const PixelBox box = PixelBoxOf(v0, v1, v2, viewport);
   if (box.min_x > box.max_x || box.min_y > box.max_y) return false;
-  if (box.min_x != box.max_x || box.min_y != box.max_y) return true;
+  if (box.max_x - box.min_x > 1 || box.max_y - box.min_y > 1) return true;
   const ScreenVertex& p1 = front ? v2 : v1;
   const ScreenVertex& p2 = front ? v1 : v2;
-  const int x = static_cast<int>(box.min_x), y = static_cast<int>(box.min_y);
-  return EvaluateEdge(EdgeFrom(v0, p1), x, y) >= 0 && EvaluateEdge(EdgeFrom(p1, p2), x, y) >= 0 &&
-         EvaluateEdge(EdgeFrom(p2, v0), x, y) >= 0;
+  for (int64_t y = box.min_y; y <= box.max_y; ++y) {
+    for (int64_t x = box.min_x; x <= box.max_x; ++x) {
+      const int px = static_cast<int>(x), py = static_cast<int>(y);
+      if (EvaluateEdge(EdgeFrom(v0, p1), px, py) >= 0 && EvaluateEdge(EdgeFrom(p1, p2), px, py) >= 0 &&
+          EvaluateEdge(EdgeFrom(p2, v0), px, py) >= 0) {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 struct Batch {
