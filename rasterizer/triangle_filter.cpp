@@ -7,6 +7,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "rasterizer/word_gather-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
@@ -27,11 +29,7 @@ template <class VI>
 HWY_INLINE void GatherPositions(const int32_t* HWY_RESTRICT xy, VI index, VI& x, VI& y) {
   const hn::DFromV<VI> di;
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  // Each vertex's x and y as one 64-bit element: two 8-element gathers instead of two of 16 (a
-  // gather costs per element), split into the even and odd 32-bit lanes.
-  const VI lower{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), xy, 8)};
-  const VI upper{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), xy, 8)};
-  x = hn::ConcatEven(di, upper, lower), y = hn::ConcatOdd(di, upper, lower);
+  GatherWordHalves<8>(di, xy, index, x, y);  // each vertex's x and y as one 64-bit element
 #else
   const VI twice = hn::Add(index, index);
   x = hn::GatherIndex(di, xy, twice), y = hn::GatherIndex(di, xy + 1, twice);

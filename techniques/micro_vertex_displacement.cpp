@@ -10,6 +10,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "rasterizer/word_gather-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
@@ -26,9 +28,7 @@ using VI = hn::Vec<hn::RebindToSigned<DF>>;
 HWY_INLINE void GatherPair(const float* HWY_RESTRICT base, VI offsets, int32_t first, VF& a, VF& b) {
   const DF df;
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  const VF lower{_mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_castsi512_si256(offsets.raw), base + first, 4))};
-  const VF upper{_mm512_castsi512_ps(_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(offsets.raw, 1), base + first, 4))};
-  a = hn::ConcatEven(df, upper, lower), b = hn::ConcatOdd(df, upper, lower);
+  GatherWordHalves<4>(df, base + first, offsets, a, b);
 #else
   const VI at = hn::Add(offsets, hn::Set(hn::RebindToSigned<DF>(), first));
   a = hn::GatherIndex(df, base, at), b = hn::GatherIndex(df, base + 1, at);

@@ -18,6 +18,7 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
+#include "rasterizer/word_gather-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
@@ -91,16 +92,6 @@ HWY_INLINE TexelPairs SplitWords(VU lower, VU upper) {
   const DU du;
   return {hn::ConcatEven(du, upper, lower), hn::ConcatOdd(du, upper, lower)};
 }
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-// The 64-bit words at base + kScale * index[i] bytes, split: two 8-element gathers that take the
-// 32-bit index halves as they are (Highway's 64-bit GatherIndex would widen each half first, a
-// cross-lane shuffle per half).
-template <int kScale>
-HWY_INLINE TexelPairs GatherWordHalves(const void* HWY_RESTRICT base, VI index) {
-  return SplitWords(VU{_mm512_i32gather_epi64(_mm512_castsi512_si256(index.raw), base, kScale)},
-                    VU{_mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.raw, 1), base, kScale)});
-}
-#endif
 HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI index) {
 #if HWY_TARGET == HWY_AVX2
   alignas(32) int32_t at[8];
@@ -113,7 +104,9 @@ HWY_INLINE TexelPairs GatherTexelPairs(const uint64_t* HWY_RESTRICT base, VI ind
   };
   return SplitWords(four(0), four(4));
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  return GatherWordHalves<8>(base, index);
+  TexelPairs p;
+  GatherWordHalves<8>(DU(), base, index, p.first, p.second);
+  return p;
 #else
   const DU du;
   const hn::Half<DI> dh;
@@ -146,8 +139,9 @@ HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) 
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
   // 64-bit words at 4-byte scale (each lane's texel and the next): half the elements of two
   // 16-element 32-bit gathers.
-  const TexelPairs words = GatherWordHalves<4>(base, index);
-  return {words.first, words.second};
+  TexelRow row;
+  GatherWordHalves<4>(DU(), base, index, row.left, row.right);
+  return row;
 #else
   return {GatherTexels(base, index), GatherTexels(base + 1, index)};
 #endif
