@@ -372,29 +372,42 @@ class BatchShader {
   // batches (quads keep their 2x2 lanes, so derivatives are unchanged) and written back quad by
   // quad. A batch left part-filled by a triangle takes the next triangle's quads too (EndTriangle):
   // from then on its varyings are carried interpolated, and the quads joining it bring theirs.
+  // The quads that fit the packed batch's free places move together, one lane permutation per
+  // field for all of them (a permutation per quad and field was a third of bench-sphere's tile
+  // raster); the rest start the next packed batch.
   HWY_INLINE void Pack(const Fragments& in, VF old_depth, size_t pixel_offset, uint32_t lanes, uint32_t quads,
                        int varying_count) {
     const DF df;
     const DI di;
+    const VI lane = hn::Iota(di, 0), lane_quad = hn::ShiftRight<2>(lane);
     VF source_varyings[kMaxVaryings];
     bool source_interpolated = false;
-    for (size_t q = 0; q < kQuads; ++q) {
-      if (!(quads & (1u << q))) continue;
-      const size_t j = packed_.quads;
-      // Lanes of destination quad j take source quad q's lanes; the others keep their own.
-      const VI lane = hn::Iota(di, 0);
-      const auto into_i = hn::Eq(hn::ShiftRight<2>(lane), hn::Set(di, static_cast<int32_t>(j)));
-      const VI shift = hn::Set(di, static_cast<int32_t>(4 * q) - static_cast<int32_t>(4 * j));
-      const auto move = hn::IndicesFromVec(df, hn::IfThenElse(into_i, hn::Add(lane, shift), lane));
-      const MF into = hn::RebindMask(df, into_i);
+    while (quads != 0) {
+      const size_t first = packed_.quads;
+      if (first == 0) packed_in_ = in, packed_.old_depth = old_depth, packed_.lanes = 0;  // the triangle's planes
+      // Lanes of destination quads first .. j - 1 take their source quads' lanes; the others keep
+      // their own.
+      VI source_lane = lane;
+      size_t j = first;
+      for (; quads != 0 && j < kQuads; ++j) {
+        const size_t q = static_cast<size_t>(__builtin_ctz(quads));
+        quads &= quads - 1;
+        const auto slot = hn::Eq(lane_quad, hn::Set(di, static_cast<int32_t>(j)));
+        source_lane = hn::IfThenElse(slot, hn::Add(lane, hn::Set(di, static_cast<int32_t>(4 * q) - static_cast<int32_t>(4 * j))),
+                                     source_lane);
+        packed_.lanes |= ((lanes >> (4 * q)) & 0xFu) << (4 * j);
+        packed_.quad_offset[j] = pixel_offset + 4 * q;
+      }
+      const auto move = hn::IndicesFromVec(df, source_lane);
+      const MF into = hn::RebindMask(df, hn::AndNot(hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(first))),
+                                                    hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(j)))));
       const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
-      if (j == 0) packed_in_ = in, packed_.old_depth = old_depth, packed_.lanes = 0;  // the triangle's planes
       packed_in_.x = take(packed_in_.x, in.x), packed_in_.y = take(packed_in_.y, in.y);
       packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
       packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
       packed_.old_depth = take(packed_.old_depth, old_depth);
       packed_in_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_in_.active), hn::VecFromMask(df, in.active)));
-      if (j == 0) packed_in_.active = hn::And(packed_in_.active, into);  // quads not filled yet stay off
+      if (first == 0) packed_in_.active = hn::And(packed_in_.active, into);  // quads not filled yet stay off
       if (packed_in_.varyings) {  // the batch holds an earlier triangle's quads
         if (!source_interpolated) {
           for (int k = 0; k < varying_count; ++k) source_varyings[k] = in.Varying(k);
@@ -402,9 +415,8 @@ class BatchShader {
         }
         for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], source_varyings[k]);
       }
-      packed_.lanes |= ((lanes >> (4 * q)) & 0xFu) << (4 * j);
-      packed_.quad_offset[j] = pixel_offset + 4 * q;
-      if (++packed_.quads == kQuads) ShadePacked();
+      packed_.quads = j;
+      if (j == kQuads) ShadePacked();
     }
   }
 
