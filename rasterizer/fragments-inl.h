@@ -55,6 +55,9 @@ struct Fragments {
   MF active;    // covered, inside the viewport, passed the early depth test
   const Plane* planes;             // the triangle's, or nullptr when ...
   const VF* varyings = nullptr;    // ... these hold every varying, interpolated
+  // Batches of unrelated pixels (visibility_raster-inl.h) bring the quad derivatives of the
+  // functor's two kDerivativeVarying: ddx of each, then ddy of each.
+  const VF* quad_derivatives = nullptr;
 
   // Varying k, perspective-correct: (varying/w interpolated linearly in screen space) * w.
   HWY_INLINE VF Varying(int k) const {

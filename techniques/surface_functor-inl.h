@@ -28,7 +28,9 @@ namespace HWY_NAMESPACE {
 
 #if HWY_TARGET != HWY_SCALAR
 
-template <Technique kTechnique, bool kDepthOut = false>
+// kPixelsAlone: for the batches of unrelated pixels of visibility_raster-inl.h, which bring their
+// uv derivatives (UvWithDerivatives).
+template <Technique kTechnique, bool kDepthOut = false, bool kPixelsAlone = false>
 struct SurfaceFunctor {
   static constexpr bool kWritesDepth = kDepthOut;
   static constexpr bool kSearches =
@@ -37,6 +39,15 @@ struct SurfaceFunctor {
   static constexpr bool kExact = kTechnique == Technique::kReliefExact;
 
   explicit SurfaceFunctor(const void* params) : p(*static_cast<const SurfaceParams*>(params)) {}
+
+  // For visibility_raster-inl.h: the uv is the only varying differentiated, except by the world-space
+  // cube map's LOD (the direction's derivatives); normal and displacement neither discard nor
+  // write depth.
+  static constexpr int kDerivativeVarying = kVaryingUv;
+  static_assert(!kPixelsAlone || kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement);
+  bool ShadesPixelsAlone() const {
+    return (kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement) && !kDepthOut && !p.normal_cube;
+  }
 
   // Depth below the polygon, d in [0, 1], bilinear on the pair of mips chosen for the pixel.
   // kPowerOfTwoRepeat: the height map is known to wrap by AND (see Footprint); the convention is
@@ -61,7 +72,7 @@ struct SurfaceFunctor {
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
-      const UvFootprint uv = UvWithDerivatives(in, p.albedo);
+      const UvFootprint uv = UvWithDerivatives<kPixelsAlone>(in, p.albedo);
       ShadeTextured(in, uv, Albedo(uv.u, uv.v, uv), out);
       return;
     } else {
@@ -132,7 +143,7 @@ struct SurfaceFunctor {
     if constexpr (kTechnique == Technique::kTexture) {
       UvFootprint uv[kGroupBatches];
       Rgba albedo[kGroupBatches];
-      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives(batches[i].in, p.albedo);
+      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone>(batches[i].in, p.albedo);
       for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
       for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i].in, uv[i], albedo[i], batches[i].out);
     } else if constexpr (kTechnique == Technique::kRelief) {
@@ -174,7 +185,7 @@ struct SurfaceFunctor {
 
   HWY_INLINE Setting Look(const Fragments& in) const {
     Setting s;
-    s.uv = UvWithDerivatives(in, p.albedo);
+    s.uv = UvWithDerivatives<kPixelsAlone>(in, p.albedo);
     s.position = VaryingVec3(in, kVaryingPosition);
     s.view = Normalize(Sub(Splat(p.eye), s.position));
     s.light_sample = SampleLight(p.light, s.position);

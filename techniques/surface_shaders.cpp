@@ -10,6 +10,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "rasterizer/visibility_raster-inl.h"
 #include "techniques/surface_functor-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -30,6 +31,19 @@ TileShadeFn GetSurfaceShader(Technique technique) {
   return nullptr;
 #endif
 }
+// Displaced micro-triangles: visibility first, then each visible pixel shaded once.
+TileShadeFn GetMicroTriangleShader(DisplacementNormals normals) {
+#if HWY_TARGET != HWY_SCALAR
+  using Normal = SurfaceFunctor<Technique::kNormal>;
+  using Surface = SurfaceFunctor<Technique::kDisplacement>;
+  return normals == DisplacementNormals::kNormalMap
+             ? &RasterizeTileVisibleFirst<Normal, SurfaceFunctor<Technique::kNormal, false, true>>
+             : &RasterizeTileVisibleFirst<Surface, SurfaceFunctor<Technique::kDisplacement, false, true>>;
+#else
+  (void)normals;
+  return nullptr;
+#endif
+}
 }  // namespace HWY_NAMESPACE
 }  // namespace knurl
 HWY_AFTER_NAMESPACE();
@@ -37,6 +51,8 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace knurl {
 HWY_EXPORT(GetSurfaceShader);
+HWY_EXPORT(GetMicroTriangleShader);
 TileShadeFn NonSearchingShader(Technique technique) { return HWY_DYNAMIC_DISPATCH(GetSurfaceShader)(technique); }
+TileShadeFn MicroTriangleShader(DisplacementNormals normals) { return HWY_DYNAMIC_DISPATCH(GetMicroTriangleShader)(normals); }
 }  // namespace knurl
 #endif

@@ -173,11 +173,19 @@ struct UvFootprint {
   float lod_width = 0.0f, lod_height = 0.0f;
   VF lod;
 };
+// kGivenDerivatives: the batch's lanes are unrelated pixels, whose uv derivatives the rasterizer
+// gives (Fragments::quad_derivatives, visibility_raster-inl.h).
+template <bool kGivenDerivatives = false>
 HWY_INLINE UvFootprint UvWithDerivatives(const Fragments& in, const TextureView& sized_like) {
   UvFootprint f;
   f.u = in.Varying(kVaryingUv);
   f.v = in.Varying(kVaryingUv + 1);
-  f.dudx = Ddx(f.u), f.dvdx = Ddx(f.v), f.dudy = Ddy(f.u), f.dvdy = Ddy(f.v);
+  if constexpr (kGivenDerivatives) {
+    const VF* d = in.quad_derivatives;
+    f.dudx = d[0], f.dvdx = d[1], f.dudy = d[2], f.dvdy = d[3];
+  } else {
+    f.dudx = Ddx(f.u), f.dvdx = Ddx(f.v), f.dudy = Ddy(f.u), f.dvdy = Ddy(f.v);
+  }
   f.lod_width = sized_like.level_widthf[0], f.lod_height = sized_like.level_heightf[0];
   f.lod = TextureLod(sized_like, f.dudx, f.dvdx, f.dudy, f.dvdy);
   return f;

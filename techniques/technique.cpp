@@ -7,6 +7,7 @@ namespace knurl {
 
 // Defined by the per-technique translation units (each compiled for every SIMD target).
 TileShadeFn NonSearchingShader(Technique technique);
+TileShadeFn MicroTriangleShader(DisplacementNormals normals);
 TileShadeFn HeightSearchShader(Technique technique, bool writes_depth);
 TileShadeFn ReliefExactShader(bool writes_depth);
 
@@ -60,8 +61,7 @@ TileShadeFn SurfaceShader(Technique technique, bool writes_depth) {
 }
 
 TileShadeFn DisplacementShader(DisplacementNormals normals) {
-  if (normals == DisplacementNormals::kNormalMap) return SurfaceShader(Technique::kDisplacement);
-  TileShadeFn shader = NonSearchingShader(Technique::kDisplacement);
+  TileShadeFn shader = MicroTriangleShader(normals);
   if (!shader) throw std::runtime_error("knurl needs a CPU with SSSE3 or better");
   return shader;
 }

@@ -1,11 +1,21 @@
 #include "tests/rasterizer/test_functors.h"
 
+#include <atomic>
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "tests/rasterizer/test_functors.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
 #include "rasterizer/tile_raster-inl.h"
+#include "rasterizer/visibility_raster-inl.h"
+
+#ifndef KNURL_TESTS_PIXEL_BATCHES_
+#define KNURL_TESTS_PIXEL_BATCHES_
+namespace knurl::test {
+inline std::atomic<size_t> g_pixel_batches{0};  // batches the per-pixel functor shaded
+}  // namespace knurl::test
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl::test {
@@ -92,12 +102,37 @@ struct Derivatives {
   }
 };
 
+// Varyings 0 and 1 with the derivatives the tile raster's quads give them: (v0, ddx v0, ddy v1, v1),
+// for visibility_raster-inl.h, whose per-pixel functor (kPixelsAlone) reads them from
+// Fragments::quad_derivatives instead.
+template <bool kPixelsAlone>
+struct VaryingsAndDerivatives {
+  static constexpr bool kWritesDepth = false;
+  static constexpr int kDerivativeVarying = 0;
+  explicit VaryingsAndDerivatives(const void*) {}
+  bool ShadesPixelsAlone() const { return true; }
+  void operator()(const Fragments& in, FragmentOutput& out) const {
+    const DF d;
+    if (kPixelsAlone) ++g_pixel_batches;
+    const VF a = in.Varying(0), b = in.Varying(1);
+    out.r = a;
+    out.g = kPixelsAlone ? in.quad_derivatives[0] : Ddx(a);
+    out.b = kPixelsAlone ? in.quad_derivatives[3] : Ddy(b);
+    out.a = b;
+    out.nx = out.ny = out.nz = out.u = out.v = hn::Zero(d);
+  }
+};
+
 TileShadeFn GetConstantColor() { return &RasterizeTile<ConstantColor>; }
 TileShadeFn GetCountWrites() { return &RasterizeTile<CountWrites>; }
 TileShadeFn GetVaryings() { return &RasterizeTile<Varyings>; }
 TileShadeFn GetGroupedVaryings() { return &RasterizeTile<GroupedVaryings>; }
 TileShadeFn GetLargeGroupedVaryings() { return &RasterizeTile<LargeGroupedVaryings>; }
 TileShadeFn GetDerivatives() { return &RasterizeTile<Derivatives>; }
+TileShadeFn GetQuadShaded() { return &RasterizeTile<VaryingsAndDerivatives<false>>; }
+TileShadeFn GetVisibleFirst() {
+  return &RasterizeTileVisibleFirst<VaryingsAndDerivatives<false>, VaryingsAndDerivatives<true>>;
+}
 #else
 TileShadeFn GetConstantColor() { return nullptr; }
 TileShadeFn GetCountWrites() { return nullptr; }
@@ -105,6 +140,8 @@ TileShadeFn GetVaryings() { return nullptr; }
 TileShadeFn GetGroupedVaryings() { return nullptr; }
 TileShadeFn GetLargeGroupedVaryings() { return nullptr; }
 TileShadeFn GetDerivatives() { return nullptr; }
+TileShadeFn GetQuadShaded() { return nullptr; }
+TileShadeFn GetVisibleFirst() { return nullptr; }
 #endif
 
 }  // namespace HWY_NAMESPACE
@@ -119,12 +156,17 @@ HWY_EXPORT(GetVaryings);
 HWY_EXPORT(GetGroupedVaryings);
 HWY_EXPORT(GetLargeGroupedVaryings);
 HWY_EXPORT(GetDerivatives);
+HWY_EXPORT(GetQuadShaded);
+HWY_EXPORT(GetVisibleFirst);
 TileShadeFn ConstantColorShader() { return HWY_DYNAMIC_DISPATCH(GetConstantColor)(); }
 TileShadeFn CountWritesShader() { return HWY_DYNAMIC_DISPATCH(GetCountWrites)(); }
 TileShadeFn VaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetVaryings)(); }
 TileShadeFn GroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetGroupedVaryings)(); }
 TileShadeFn LargeGroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetLargeGroupedVaryings)(); }
 TileShadeFn DerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetDerivatives)(); }
+TileShadeFn QuadShadedDerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetQuadShaded)(); }
+TileShadeFn VisibleFirstDerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetVisibleFirst)(); }
+size_t VisibleFirstPixelBatches() { return g_pixel_batches.load(); }
 
 std::vector<int64_t> RunnableTargets() {
   std::vector<int64_t> targets;

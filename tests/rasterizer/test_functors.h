@@ -31,6 +31,12 @@ TileShadeFn LargeGroupedVaryingsShader();  // groups only large triangles' full 
 
 // Writes (ddx(varying 0), ddy(varying 0), ddx(varying 1), ddy(varying 1)) as RGBA.
 TileShadeFn DerivativesShader();
+// Write (varying 0, ddx(varying 0), ddy(varying 1), varying 1) as RGBA: quad shading
+// (RasterizeTile), and visibility first with each visible pixel shaded once (visibility_raster-inl.h).
+TileShadeFn QuadShadedDerivativesShader();
+TileShadeFn VisibleFirstDerivativesShader();
+// How many batches of unrelated pixels VisibleFirstDerivativesShader has shaded so far.
+size_t VisibleFirstPixelBatches();
 
 // All Highway targets this machine runs, for "SIMD equals scalar on every target" tests.
 std::vector<int64_t> RunnableTargets();

@@ -1,0 +1,232 @@
+// Tile rasterizer for micro-triangles (a displaced surface diced to about a pixel), instantiated
+// per fragment functor and per SIMD target like tile_raster-inl.h, in two passes over one tile's
+// triangles of a chunk:
+//   1. visibility: coverage and the depth test as RasterizeTile runs them, in the same order,
+//      writing each passing fragment's depth and its triangle's number (the pixel's owner);
+//   2. shading: every pixel some triangle owns, once, in batches of unrelated pixels, each lane
+//      with its own triangle's planes (gathered), and its quad's uv derivatives evaluated from
+//      those planes at the quad's other pixels (Fragments::quad_derivatives).
+// Under quad shading a micro-triangle's quad keeps three helper lanes idle for its one pixel, and a
+// pixel that a nearer micro-triangle covers later is shaded again: bench-sphere D shaded 4.1
+// active lanes per batch and each visible pixel 1.7 times. The frame is the one RasterizeTile
+// gives, bit for bit: the owner is the fragment GL_LESS keeps (the first of the nearest), and
+// each lane's varyings, derivatives and depth are the same operations on the same values.
+//
+// Two functors shade the same way: Functor, RasterizeTile's, and PixelFunctor, which reads
+// Fragments::quad_derivatives instead of differentiating across its quads' lanes. Beyond
+// RasterizeTile's contract, Functor has
+//   static constexpr int kDerivativeVarying = k;  // varyings k, k + 1 (a uv) are all it differentiates
+//   bool ShadesPixelsAlone() const;  // false: it needs its quad's lanes (or discards, or writes depth)
+// Draws that need the quads, without depth test and write, or whose triangles are not small go to
+// RasterizeTile.
+#if defined(KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
+#undef KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
+#else
+#define KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
+#endif
+
+#include <cstddef>
+#include <cstdint>
+
+#include <hwy/highway.h>
+
+#include "rasterizer/fragments-inl.h"
+#include "rasterizer/tile_raster-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace knurl {
+namespace HWY_NAMESPACE {
+
+#if HWY_TARGET != HWY_SCALAR
+
+// A tile's triangles take the two passes when at least half of them have boxes of at most this
+// many pixels: larger ones fill their quads, and the gathers of the second pass cost more than the
+// idle lanes they save (bench-wall D's micro-triangles cover ~170 pixels). A mean would let the few
+// long slivers of a silhouette send a whole tile of micro-triangles back to quad shading.
+constexpr int kVisibilityBoxPixels = 16;
+
+constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;
+
+HWY_INLINE bool SmallTriangles(const TileShadeJob& job) {
+  size_t small = 0;
+  for (size_t i = 0; i < job.triangle_count; ++i) {
+    const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
+    small += (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) <= kVisibilityBoxPixels;
+  }
+  return 2 * small >= job.triangle_count;
+}
+
+// Pass 1's per-tile state: the owner of every pixel (-1: none), valid in the blocks marked touched.
+struct Owners {
+  alignas(64) uint32_t of_pixel[kPixelsPerTile];
+  uint64_t touched[kBlocksPerTile / 64] = {};
+};
+
+// Pass 1 for triangle `index`'s lanes of one 4x4 block.
+HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uint32_t index, int block_x, int block_y,
+                            const BlockEdges& be, bool clip, Owners& owners) {
+  const DF df;
+  const DI di;
+  const size_t n = hn::Lanes(df);
+  const int px = job.tile_x0 + block_x * 4, py = job.tile_y0 + block_y * 4;
+  const int block = block_y * kQuadBlocksPerTileSide + block_x;
+  const size_t block_offset = static_cast<size_t>(block) * 16;
+  for (size_t batch = 0; batch < 16 / n; ++batch) {
+    MF cover;
+    VF lane_x, lane_y;
+    if (!CoveredLanes(job, t, be, px, py, batch, clip, cover, lane_x, lane_y)) continue;
+    const VF rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
+    const VF rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
+    const VF depth = DepthAt(t, rel_x, rel_y);
+    float* depth_ptr = job.depth + block_offset + batch * n;
+    const MF active = hn::And(cover, hn::Lt(depth, hn::Load(df, depth_ptr)));  // GL_LESS
+    if (hn::AllFalse(df, active)) continue;
+    uint64_t& word = owners.touched[block / 64];
+    const uint64_t bit = uint64_t{1} << (block % 64);
+    if (!(word & bit)) {
+      word |= bit;
+      for (size_t i = 0; i < 16; i += n) hn::Store(hn::Set(di, -1), di, reinterpret_cast<int32_t*>(owners.of_pixel + block_offset + i));
+    }
+    StoreToTile(depth, active, df, depth_ptr);
+    const VF owner = hn::BitCast(df, hn::Set(di, static_cast<int32_t>(index)));
+    StoreToTile(owner, active, df, reinterpret_cast<float*>(owners.of_pixel + block_offset + batch * n));
+  }
+}
+
+// Varying plane `plane` (at byte `offset` of each lane's TriangleSetup) at the lanes' pixels.
+struct LanePlane {
+  VF c, dx, dy;
+};
+HWY_INLINE LanePlane GatherPlane(const std::byte* arena, VI triangle_offset, size_t offset) {
+  const DF df;
+  const DI di;
+  const float* base = reinterpret_cast<const float*>(arena);
+  const VI at = hn::Add(triangle_offset, hn::Set(di, static_cast<int32_t>(offset)));
+  return {hn::GatherOffset(df, base, at), hn::GatherOffset(df, base, hn::Add(at, hn::Set(di, 4))),
+          hn::GatherOffset(df, base, hn::Add(at, hn::Set(di, 8)))};
+}
+// The same operations as Fragments::Varying and RasterizeTile's 1/w, lane by lane.
+HWY_INLINE VF PlaneAt(const LanePlane& p, VF rel_x, VF rel_y) { return hn::MulAdd(p.dy, rel_y, hn::MulAdd(p.dx, rel_x, p.c)); }
+HWY_INLINE VF WAt(const LanePlane& inv_w, VF rel_x, VF rel_y) { return hn::Div(hn::Set(DF(), 1.0f), PlaneAt(inv_w, rel_x, rel_y)); }
+
+// Pass 2 for the n pixels at tile offsets `pixels` with owners `owners` (a short batch repeats its
+// first pixel: the repeats compute and store the same values).
+template <class Functor>
+HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job, const int32_t* pixels,
+                                 const int32_t* owners, int varying_count) {
+  const DF df;
+  const DI di;
+  const VI pixel = hn::Load(di, pixels);
+  const VI triangle = hn::GatherIndex(di, reinterpret_cast<const int32_t*>(job.triangles), hn::Load(di, owners));
+  // Pixel offset = block * 16 + lane (frame_buffer.h); lane bits are x0, y0, x1, y1 (kBlockLaneX/Y).
+  static_assert(kQuadBlocksPerTileSide == 16);
+  const VI block = hn::ShiftRight<4>(pixel), lane = hn::And(pixel, hn::Set(di, 15));
+  const VI one = hn::Set(di, 1), two = hn::Set(di, 2);
+  const VI x = hn::Add(hn::Set(di, job.tile_x0),
+                       hn::Add(hn::ShiftLeft<2>(hn::And(block, hn::Set(di, 15))),
+                               hn::Or(hn::And(lane, one), hn::And(hn::ShiftRight<1>(lane), two))));
+  const VI y = hn::Add(hn::Set(di, job.tile_y0),
+                       hn::Add(hn::ShiftLeft<2>(hn::ShiftRight<4>(block)),
+                               hn::Or(hn::And(hn::ShiftRight<1>(lane), one), hn::And(hn::ShiftRight<2>(lane), two))));
+  const VI min_xy = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(job.arena),
+                                     hn::Add(triangle, hn::Set(di, static_cast<int32_t>(offsetof(TriangleSetup, min_x)))));
+  static_assert(offsetof(TriangleSetup, min_y) == offsetof(TriangleSetup, min_x) + 2);
+  const VI min_x = hn::ShiftRight<16>(hn::ShiftLeft<16>(min_xy)), min_y = hn::ShiftRight<16>(min_xy);
+  const auto rel = [&](VI at, VI from) { return hn::ConvertTo(df, hn::Sub(at, from)); };
+
+  Fragments in;
+  in.rel_x = rel(x, min_x), in.rel_y = rel(y, min_y);
+  in.x = hn::Add(hn::ConvertTo(df, x), hn::Set(df, 0.5f));
+  in.y = hn::Add(hn::ConvertTo(df, y), hn::Set(df, 0.5f));
+  in.depth = hn::GatherIndex(df, job.depth, pixel);  // the owner's, written by pass 1
+  const LanePlane inv_w = GatherPlane(job.arena, triangle, offsetof(TriangleSetup, inv_w));
+  in.w = WAt(inv_w, in.rel_x, in.rel_y);
+  in.active = hn::FirstN(df, hn::Lanes(df));
+  in.planes = nullptr;
+  VF varyings[kMaxVaryings];
+  for (int k = 0; k < varying_count; ++k) {
+    const LanePlane p = GatherPlane(job.arena, triangle, sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(k));
+    varyings[k] = hn::Mul(PlaneAt(p, in.rel_x, in.rel_y), in.w);
+  }
+  in.varyings = varyings;
+
+  // The quad's top-left, top-right and bottom-left pixels, where Ddx and Ddy read the quad.
+  const VI left = hn::AndNot(one, x), top = hn::AndNot(one, y);
+  const VF left_x = rel(left, min_x), right_x = rel(hn::Add(left, one), min_x);
+  const VF top_y = rel(top, min_y), bottom_y = rel(hn::Add(top, one), min_y);
+  const VF w_tl = WAt(inv_w, left_x, top_y), w_tr = WAt(inv_w, right_x, top_y), w_bl = WAt(inv_w, left_x, bottom_y);
+  VF derivatives[4];
+  for (int j = 0; j < 2; ++j) {
+    const LanePlane p = GatherPlane(job.arena, triangle,
+                                    sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(Functor::kDerivativeVarying + j));
+    VF tl = hn::Mul(PlaneAt(p, left_x, top_y), w_tl);
+    VF tr = hn::Mul(PlaneAt(p, right_x, top_y), w_tr);
+    VF bl = hn::Mul(PlaneAt(p, left_x, bottom_y), w_bl);
+    // Opaque to the optimiser: fused into the subtractions (FMA contraction), the products would
+    // round once less than the quad's lane values that RasterizeTile's Ddx and Ddy subtract.
+    asm("" : "+v"(tl.raw), "+v"(tr.raw), "+v"(bl.raw));
+    derivatives[j] = hn::Sub(tr, tl);
+    derivatives[2 + j] = hn::Sub(bl, tl);
+  }
+  in.quad_derivatives = derivatives;
+
+  FragmentOutput out;
+  out.keep = in.active;
+  functor(in, out);
+  const BatchWrite w = ResultOf<Functor>(job, in, out, in.depth);
+  if (!job.state.color_write) return;
+  for (int c = 0; c < 4; ++c) hn::ScatterIndex(w.channels[c], df, job.color + static_cast<size_t>(c) * kPixelsPerTile, pixel);
+}
+
+template <class Functor, class PixelFunctor>
+void RasterizeTileVisibleFirst(const TileShadeJob& job) {
+  if (job.triangle_count == 0 || !job.state.depth_test || !job.state.depth_write || Functor::kWritesDepth ||
+      !Functor(job.params).ShadesPixelsAlone() || !SmallTriangles(job)) {
+    RasterizeTile<Functor>(job);
+    return;
+  }
+  const PixelFunctor functor(job.params);
+  Owners owners;
+  for (size_t i = 0; i < job.triangle_count; ++i) {
+    const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
+    ForEachBlock(job, t, [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
+      MarkVisible(job, t, static_cast<uint32_t>(i), bx, by, be, clip, owners);
+    });
+  }
+
+  const DI di;
+  const size_t n = hn::Lanes(di);
+  const int varying_count = reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count;
+  // Owned pixels queue up here until a batch is full; CompressStore may write a whole vector.
+  alignas(64) int32_t pixels[2 * hn::MaxLanes(di)], owner_of[2 * hn::MaxLanes(di)];
+  size_t queued = 0;
+  for (int word = 0; word < kBlocksPerTile / 64; ++word) {
+    for (uint64_t bits = owners.touched[word]; bits != 0; bits &= bits - 1) {
+      const int block = word * 64 + __builtin_ctzll(bits);
+      for (size_t i = 0; i < 16; i += n) {
+        const size_t offset = static_cast<size_t>(block) * 16 + i;
+        const VI owner = hn::Load(di, reinterpret_cast<const int32_t*>(owners.of_pixel + offset));
+        const auto owned = hn::Ne(owner, hn::Set(di, -1));
+        hn::CompressStore(owner, owned, di, owner_of + queued);
+        queued += hn::CompressStore(hn::Add(hn::Iota(di, 0), hn::Set(di, static_cast<int32_t>(offset))), owned, di,
+                                    pixels + queued);
+        if (queued < n) continue;
+        ShadeOwnedPixels(functor, job, pixels, owner_of, varying_count);
+        queued -= n;
+        for (size_t q = 0; q < queued; ++q) pixels[q] = pixels[n + q], owner_of[q] = owner_of[n + q];
+      }
+    }
+  }
+  if (queued == 0) return;
+  for (size_t q = queued; q < n; ++q) pixels[q] = pixels[0], owner_of[q] = owner_of[0];
+  ShadeOwnedPixels(functor, job, pixels, owner_of, varying_count);
+}
+
+#endif  // HWY_TARGET != HWY_SCALAR
+
+}  // namespace HWY_NAMESPACE
+}  // namespace knurl
+HWY_AFTER_NAMESPACE();
+
+#endif  // include guard

@@ -1,0 +1,87 @@
+// Micro-triangles rasterized visibility first, each visible pixel then shaded once with its own
+// triangle's planes (visibility_raster-inl.h), draw the frame quad shading draws, bit for bit:
+// the same owner per pixel (the first of the nearest), varyings and quad derivatives.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <hwy/targets.h>
+
+#include "rasterizer/frame_buffer.h"
+#include "rasterizer/renderer.h"
+#include "tests/rasterizer/raster_test_util.h"
+#include "tests/rasterizer/test_functors.h"
+
+namespace knurl::test {
+namespace {
+
+FrameBuffer Render(const std::vector<ClipVertex>& vertices, TileShadeFn shader, int w, int h) {
+  TriangleListSource source(vertices, 4, 700);
+  FrameBuffer frame(w, h);
+  DrawCommand draw{&source, shader, nullptr, {}};
+  draw.state.cull = CullMode::kNone;
+  Renderer renderer(2);
+  renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
+  return frame;
+}
+
+// `count` triangles of about `size` pixels at random places, depths and clip w (so varyings are
+// perspective-correct and their derivatives vary); every other one has the corners of the one
+// before, at the same depth or another, so pixels are owned by the first of equals and by nearer
+// triangles drawn later.
+std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), offset(-size, size);
+  std::uniform_real_distribution<float> depth(0.1f, 0.9f), clip_w(0.5f, 4.0f), value(-3.0f, 3.0f);
+  std::vector<ClipVertex> vertices;
+  for (int t = 0; t < count; ++t) {
+    const float z = depth(rng);
+    const glm::dvec2 centre(px(rng), py(rng));
+    for (int k = 0; k < 3; ++k) {
+      ClipVertex v;
+      if (t % 2 == 1) {
+        v = vertices[vertices.size() - 3];  // the same corner of the triangle before
+        if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
+      } else {
+        v = ScreenVertex(centre.x + offset(rng), centre.y + offset(rng), w, h, z, clip_w(rng));
+      }
+      v.varyings[0] = value(rng), v.varyings[1] = value(rng), v.varyings[2] = 0.0f, v.varyings[3] = 1.0f;
+      vertices.push_back(v);
+    }
+  }
+  return vertices;
+}
+
+}  // namespace
+
+TEST_CASE("micro-triangles shaded visibility first give the frame quad shading gives", "[raster][visibility]") {
+  const int w = 203, h = 141;  // partial tiles on the right and bottom
+  // Pixel-sized triangles (the two-pass path), and larger ones, which go to quad shading.
+  const auto size = GENERATE(1.5, 12.0);
+  const bool micro = size < 2.0;
+  const std::vector<ClipVertex> vertices = Triangles(micro ? 80000 : 1500, size, w, h, 7);
+  for (int64_t target : RunnableTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    const FrameBuffer quads = Render(vertices, QuadShadedDerivativesShader(), w, h);
+    const size_t pixel_batches = VisibleFirstPixelBatches();
+    const FrameBuffer visible = Render(vertices, VisibleFirstDerivativesShader(), w, h);
+    // Micro-triangles take the two passes, larger ones quad shading.
+    CHECK((VisibleFirstPixelBatches() > pixel_batches) == micro);
+    int differing = 0, covered = 0, sloped = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const glm::vec4 a = quads.ColorAt(x, y), b = visible.ColorAt(x, y);
+        differing += a != b || quads.DepthAt(x, y) != visible.DepthAt(x, y);
+        covered += a != glm::vec4(-1.0f);
+        sloped += a.g != 0.0f && a.b != 0.0f;
+      }
+    }
+    INFO("target " << TargetName(target) << ", triangles of " << size << " px: " << differing << " pixels differ");
+    CHECK(covered > w * h / 2);
+    CHECK(sloped > covered / 2);
+    CHECK(differing == 0);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+}  // namespace knurl::test
