@@ -504,76 +504,33 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
   }
 }
 
+// The edge values at the first pixel (px, py) of a 4x4 block, all three edges tested per pixel
+// (partial); false unless the tests are exact in int32 there (see ShadeInOneBlock).
+HWY_INLINE bool Int32BlockEdges(const TriangleSetup& t, int px, int py, BlockEdges& be) {
+  constexpr int64_t kLimit = int64_t{1} << 30;
+  be.partial = 7;
+  for (int e = 0; e < 3; ++e) {
+    be.e0[e] = EvaluateEdge(t.edges[e], px, py);
+    if (be.e0[e] <= -kLimit || be.e0[e] >= kLimit) return false;
+  }
+  return true;
+}
+
 // A triangle whose pixels in the tile (box x0..x1, y0..y1) lie in one 4x4 block, as most diced
 // micro-triangles' do, goes straight to the per-pixel edge tests, without the 16x16 and 4x4
 // classification. Those tests are exact in int32 only where every edge's value at the block's first
 // pixel is below 2^30 (then |E| < 2^30 + 3 * 256 * 2^20 < 2^31 across the block,
 // raster_limits.h): otherwise, or for a larger box, returns false and the caller classifies.
-HWY_INLINE bool OneBlockOf(const TileShadeJob& job, const TriangleSetup& t, int x0, int y0, int x1, int y1, int& bx,
-                           int& by, BlockEdges& be, bool& clip) {
-  bx = (x0 - job.tile_x0) / 4, by = (y0 - job.tile_y0) / 4;
+template <class Functor>
+HWY_INLINE bool ShadeInOneBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
+                                bool large_triangle, int x0, int y0, int x1, int y1) {
+  const int bx = (x0 - job.tile_x0) / 4, by = (y0 - job.tile_y0) / 4;
   if (t.int32_edges != 7 || bx != (x1 - job.tile_x0) / 4 || by != (y1 - job.tile_y0) / 4) return false;
   const int px = job.tile_x0 + bx * 4, py = job.tile_y0 + by * 4;
-  be.partial = 7;
-  constexpr int64_t kLimit = int64_t{1} << 30;
-  for (int e = 0; e < 3; ++e) {
-    be.e0[e] = EvaluateEdge(t.edges[e], px, py);
-    if (be.e0[e] <= -kLimit || be.e0[e] >= kLimit) return false;
-  }
-  clip = px + 3 > job.tile_x0 + job.tile_w - 1 || py + 3 > job.tile_y0 + job.tile_h - 1;
-  return true;
-}
-
-// Calls visit(block_x, block_y, edges, clip) for every 4x4 block of the tile that triangle t may
-// cover (16x16 blocks overlapping its bounding box, then their 4x4 blocks, edge values stepped
-// along each row of blocks), in order. Returns false when its box misses the tile.
-template <class Visit>
-HWY_INLINE bool ForEachBlock(const TileShadeJob& job, const TriangleSetup& t, const Visit& visit) {
-  const int tile_x1 = job.tile_x0 + job.tile_w - 1;
-  const int tile_y1 = job.tile_y0 + job.tile_h - 1;
-  const int x0 = std::max<int>(t.min_x, job.tile_x0), x1 = std::min<int>(t.max_x, tile_x1);
-  const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
-  if (x0 > x1 || y0 > y1) return false;
-  {
-    int bx, by;
-    BlockEdges be;
-    bool clip;
-    if (OneBlockOf(job, t, x0, y0, x1, y1, bx, by, be, clip)) {
-      visit(bx, by, be, clip);
-      return true;
-    }
-  }
-  const BlockReach reach16 = ReachOver(t, kBlockSize), reach4 = ReachOver(t, 4);
-  int64_t block_step_x[3];
-  for (int e = 0; e < 3; ++e) block_step_x[e] = int64_t{t.edges[e].a} * 256 * 4;
-  for (int by16 = (y0 - job.tile_y0) / kBlockSize; by16 <= (y1 - job.tile_y0) / kBlockSize; ++by16) {
-    for (int bx16 = (x0 - job.tile_x0) / kBlockSize; bx16 <= (x1 - job.tile_x0) / kBlockSize; ++bx16) {
-      const int px16 = job.tile_x0 + bx16 * kBlockSize, py16 = job.tile_y0 + by16 * kBlockSize;
-      int64_t e16[3];
-      for (int e = 0; e < 3; ++e) e16[e] = EvaluateEdge(t.edges[e], px16, py16);
-      uint8_t partial16;
-      if (!ClassifyBlock(e16, reach16, partial16)) continue;
-      const bool clip16 = px16 + kBlockSize - 1 > tile_x1 || py16 + kBlockSize - 1 > tile_y1;
-      const int bx_begin = std::max(bx16 * 4, (x0 - job.tile_x0) / 4);
-      const int bx_end = std::min(bx16 * 4 + 3, (x1 - job.tile_x0) / 4);
-      const int by_begin = std::max(by16 * 4, (y0 - job.tile_y0) / 4);
-      const int by_end = std::min(by16 * 4 + 3, (y1 - job.tile_y0) / 4);
-      for (int by = by_begin; by <= by_end; ++by) {
-        const int py = job.tile_y0 + by * 4;
-        BlockEdges be;
-        for (int e = 0; e < 3; ++e) be.e0[e] = EvaluateEdge(t.edges[e], job.tile_x0 + bx_begin * 4, py);
-        for (int bx = bx_begin; bx <= bx_end; ++bx) {
-          const int px = job.tile_x0 + bx * 4;
-          // A 16x16 block no edge crosses holds only whole 4x4 blocks.
-          be.partial = 0;
-          if (partial16 == 0 || ClassifyBlock(be.e0, reach4, be.partial)) {
-            visit(bx, by, be, clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1));
-          }
-          for (int e = 0; e < 3; ++e) be.e0[e] += block_step_x[e];
-        }
-      }
-    }
-  }
+  BlockEdges be;
+  if (!Int32BlockEdges(t, px, py, be)) return false;
+  const bool clip = px + 3 > job.tile_x0 + job.tile_w - 1 || py + 3 > job.tile_y0 + job.tile_h - 1;
+  ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
   return true;
 }
 
@@ -581,13 +538,53 @@ template <class Functor>
 void RasterizeTile(const TileShadeJob& job) {
   const Functor functor(job.params);
   BatchShader<Functor> shader(functor, job);
+  const int tile_x1 = job.tile_x0 + job.tile_w - 1;
+  const int tile_y1 = job.tile_y0 + job.tile_h - 1;
   for (size_t i = 0; i < job.triangle_count; ++i) {
     const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
+    const int x0 = std::max<int>(t.min_x, job.tile_x0), x1 = std::min<int>(t.max_x, tile_x1);
+    const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
+    if (x0 > x1 || y0 > y1) continue;
     const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
-    const auto shade = [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
-      ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
-    };
-    if (ForEachBlock(job, t, shade)) shader.EndTriangle(t);
+    if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1)) {
+      shader.EndTriangle(t);
+      continue;
+    }
+    // 16x16 blocks overlapping the bounding box, then their 4x4 blocks, edge values stepped along
+    // each row of blocks.
+    const BlockReach reach16 = ReachOver(t, kBlockSize), reach4 = ReachOver(t, 4);
+    int64_t block_step_x[3];
+    for (int e = 0; e < 3; ++e) block_step_x[e] = int64_t{t.edges[e].a} * 256 * 4;
+    for (int by16 = (y0 - job.tile_y0) / kBlockSize; by16 <= (y1 - job.tile_y0) / kBlockSize; ++by16) {
+      for (int bx16 = (x0 - job.tile_x0) / kBlockSize; bx16 <= (x1 - job.tile_x0) / kBlockSize; ++bx16) {
+        const int px16 = job.tile_x0 + bx16 * kBlockSize, py16 = job.tile_y0 + by16 * kBlockSize;
+        int64_t e16[3];
+        for (int e = 0; e < 3; ++e) e16[e] = EvaluateEdge(t.edges[e], px16, py16);
+        uint8_t partial16;
+        if (!ClassifyBlock(e16, reach16, partial16)) continue;
+        const bool clip16 = px16 + kBlockSize - 1 > tile_x1 || py16 + kBlockSize - 1 > tile_y1;
+        const int bx_begin = std::max(bx16 * 4, (x0 - job.tile_x0) / 4);
+        const int bx_end = std::min(bx16 * 4 + 3, (x1 - job.tile_x0) / 4);
+        const int by_begin = std::max(by16 * 4, (y0 - job.tile_y0) / 4);
+        const int by_end = std::min(by16 * 4 + 3, (y1 - job.tile_y0) / 4);
+        for (int by = by_begin; by <= by_end; ++by) {
+          const int py = job.tile_y0 + by * 4;
+          BlockEdges be;
+          for (int e = 0; e < 3; ++e) be.e0[e] = EvaluateEdge(t.edges[e], job.tile_x0 + bx_begin * 4, py);
+          for (int bx = bx_begin; bx <= bx_end; ++bx) {
+            const int px = job.tile_x0 + bx * 4;
+            // A 16x16 block no edge crosses holds only whole 4x4 blocks.
+            be.partial = 0;
+            if (partial16 == 0 || ClassifyBlock(be.e0, reach4, be.partial)) {
+              const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
+              ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
+            }
+            for (int e = 0; e < 3; ++e) be.e0[e] += block_step_x[e];
+          }
+        }
+      }
+    }
+    shader.EndTriangle(t);
   }
   shader.Flush();
 }

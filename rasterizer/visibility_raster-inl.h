@@ -26,6 +26,7 @@
 #define KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
 #endif
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -43,18 +44,23 @@ namespace HWY_NAMESPACE {
 // A tile's triangles take the two passes when at least half of them have boxes of at most this
 // many pixels: larger ones fill their quads, and the gathers of the second pass cost more than the
 // idle lanes they save (bench-wall D's micro-triangles cover ~170 pixels). A mean would let the few
-// long slivers of a silhouette send a whole tile of micro-triangles back to quad shading.
+// long slivers of a silhouette send a whole tile of micro-triangles back to quad shading. Both
+// passes draw the same frame, so a sample of the triangles decides: reading every one was a tenth
+// of the pass's time on bench-sphere D (its first touch of each triangle).
 constexpr int kVisibilityBoxPixels = 16;
+constexpr size_t kSampledTriangles = 16;
 
 constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;
 
 HWY_INLINE bool SmallTriangles(const TileShadeJob& job) {
+  const size_t sampled = std::min(job.triangle_count, kSampledTriangles);
   size_t small = 0;
-  for (size_t i = 0; i < job.triangle_count; ++i) {
+  for (size_t k = 0; k < sampled; ++k) {
+    const size_t i = k * job.triangle_count / sampled;
     const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
     small += (t.max_x - t.min_x + 1) * (t.max_y - t.min_y + 1) <= kVisibilityBoxPixels;
   }
-  return 2 * small >= job.triangle_count;
+  return 2 * small >= sampled;
 }
 
 // Pass 1's per-tile state: the owner of every pixel (-1: none), valid in the blocks marked touched.
@@ -91,6 +97,47 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
     StoreToTile(depth, active, df, depth_ptr);
     const VF owner = hn::BitCast(df, hn::Set(di, static_cast<int32_t>(index)));
     StoreToTile(owner, active, df, reinterpret_cast<float*>(owners.of_pixel + block_offset + batch * n));
+  }
+}
+
+// Calls visit(block_x, block_y, edges, clip) for every 4x4 block of the tile that triangle t may
+// cover, in order. Pass 1's triangles mostly span one to four blocks: up to 2x2 blocks go straight
+// to the per-pixel tests (RasterizeTile's 16x16 and 4x4 classification was a fifth of the pass
+// on bench-sphere D), larger boxes classify each 4x4 block.
+template <class Visit>
+HWY_INLINE void ForEachBlockOfBox(const TileShadeJob& job, const TriangleSetup& t, const Visit& visit) {
+  const int tile_x1 = job.tile_x0 + job.tile_w - 1, tile_y1 = job.tile_y0 + job.tile_h - 1;
+  const int x0 = std::max<int>(t.min_x, job.tile_x0), x1 = std::min<int>(t.max_x, tile_x1);
+  const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
+  if (x0 > x1 || y0 > y1) return;
+  const int bx0 = (x0 - job.tile_x0) / 4, by0 = (y0 - job.tile_y0) / 4;
+  const int bx1 = (x1 - job.tile_x0) / 4, by1 = (y1 - job.tile_y0) / 4;
+  const auto clip = [&](int bx, int by) {
+    return job.tile_x0 + bx * 4 + 3 > tile_x1 || job.tile_y0 + by * 4 + 3 > tile_y1;
+  };
+  if (t.int32_edges == 7 && bx1 - bx0 <= 1 && by1 - by0 <= 1) {
+    BlockEdges be[2][2];
+    bool exact = true;
+    for (int by = by0; by <= by1; ++by) {
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        exact = exact && Int32BlockEdges(t, job.tile_x0 + bx * 4, job.tile_y0 + by * 4, be[by - by0][bx - bx0]);
+      }
+    }
+    if (exact) {
+      for (int by = by0; by <= by1; ++by) {
+        for (int bx = bx0; bx <= bx1; ++bx) visit(bx, by, be[by - by0][bx - bx0], clip(bx, by));
+      }
+      return;
+    }
+  }
+  const BlockReach reach = ReachOver(t, 4);
+  for (int by = by0; by <= by1; ++by) {
+    BlockEdges be;
+    for (int e = 0; e < 3; ++e) be.e0[e] = EvaluateEdge(t.edges[e], job.tile_x0 + bx0 * 4, job.tile_y0 + by * 4);
+    for (int bx = bx0; bx <= bx1; ++bx) {
+      if (ClassifyBlock(be.e0, reach, be.partial)) visit(bx, by, be, clip(bx, by));
+      for (int e = 0; e < 3; ++e) be.e0[e] += int64_t{t.edges[e].a} * 256 * 4;
+    }
   }
 }
 
@@ -190,7 +237,7 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
   Owners owners;
   for (size_t i = 0; i < job.triangle_count; ++i) {
     const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
-    ForEachBlock(job, t, [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
+    ForEachBlockOfBox(job, t, [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
       MarkVisible(job, t, static_cast<uint32_t>(i), bx, by, be, clip, owners);
     });
   }
