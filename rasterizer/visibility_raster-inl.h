@@ -17,8 +17,8 @@
 // RasterizeTile's contract, Functor has
 //   static constexpr int kDerivativeVarying = k;  // varyings k, k + 1 (a uv) are all it differentiates
 //   bool ShadesPixelsAlone() const;  // false: it needs its quad's lanes (or discards, or writes depth)
-// Draws that need the quads, without depth test and write, or whose triangles are not small go to
-// RasterizeTile.
+// Functors that need their quads, draws without depth test and write, and tiles whose triangles
+// are mostly not small (SmallTriangles) go to RasterizeTile.
 #if defined(KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
 #undef KNURL_RASTERIZER_VISIBILITY_RASTER_INL_H_
@@ -141,7 +141,7 @@ HWY_INLINE void ForEachBlockOfBox(const TileShadeJob& job, const TriangleSetup& 
   }
 }
 
-// Varying plane `plane` (at byte `offset` of each lane's TriangleSetup) at the lanes' pixels.
+// The plane at byte `offset` of each lane's TriangleSetup (1/w or a varying's).
 struct LanePlane {
   VF c, dx, dy;
 };
@@ -192,9 +192,13 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
   in.active = hn::FirstN(df, hn::Lanes(df));
   in.planes = nullptr;
   VF varyings[kMaxVaryings];
+  LanePlane differentiated[2];
   for (int k = 0; k < varying_count; ++k) {
     const LanePlane p = GatherPlane(job.arena, triangle, sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(k));
     varyings[k] = hn::Mul(PlaneAt(p, in.rel_x, in.rel_y), in.w);
+    if (k == Functor::kDerivativeVarying || k == Functor::kDerivativeVarying + 1) {
+      differentiated[k - Functor::kDerivativeVarying] = p;
+    }
   }
   in.varyings = varyings;
 
@@ -205,8 +209,7 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
   const VF w_tl = WAt(inv_w, left_x, top_y), w_tr = WAt(inv_w, right_x, top_y), w_bl = WAt(inv_w, left_x, bottom_y);
   VF derivatives[4];
   for (int j = 0; j < 2; ++j) {
-    const LanePlane p = GatherPlane(job.arena, triangle,
-                                    sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(Functor::kDerivativeVarying + j));
+    const LanePlane& p = differentiated[j];
     VF tl = hn::Mul(PlaneAt(p, left_x, top_y), w_tl);
     VF tr = hn::Mul(PlaneAt(p, right_x, top_y), w_tr);
     VF bl = hn::Mul(PlaneAt(p, left_x, bottom_y), w_bl);
@@ -229,7 +232,8 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
 template <class Functor, class PixelFunctor>
 void RasterizeTileVisibleFirst(const TileShadeJob& job) {
   if (job.triangle_count == 0 || !job.state.depth_test || !job.state.depth_write || Functor::kWritesDepth ||
-      !Functor(job.params).ShadesPixelsAlone() || !SmallTriangles(job)) {
+      !Functor(job.params).ShadesPixelsAlone() || !SmallTriangles(job) ||
+      reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count < Functor::kDerivativeVarying + 2) {
     RasterizeTile<Functor>(job);
     return;
   }
