@@ -19,12 +19,7 @@ namespace {
 
 FrameBuffer Render(const std::vector<ClipVertex>& vertices, TileShadeFn shader, int w, int h) {
   TriangleListSource source(vertices, 4);
-  FrameBuffer frame(w, h);
-  DrawCommand draw{&source, shader, nullptr, {}};
-  draw.state.cull = CullMode::kNone;
-  Renderer renderer(2);
-  renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
-  return frame;
+  return RenderWith(source, shader, w, h);
 }
 
 }  // namespace

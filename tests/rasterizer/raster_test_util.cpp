@@ -31,13 +31,18 @@ std::vector<uint32_t> CountCoverage(const std::vector<ClipVertex>& vertices, int
   return counts;
 }
 
-FrameBuffer RenderVaryings(GeometrySource& source, int width, int height, CullMode cull, int threads) {
+FrameBuffer RenderWith(GeometrySource& source, TileShadeFn shader, int width, int height, CullMode cull,
+                       int threads) {
   FrameBuffer frame(width, height);
-  DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
+  DrawCommand draw{&source, shader, nullptr, {}};
   draw.state.cull = cull;
   Renderer renderer(threads);
   renderer.RenderFrame(frame, glm::vec4(-1.0f), {&draw, 1});
   return frame;
+}
+
+FrameBuffer RenderVaryings(GeometrySource& source, int width, int height, CullMode cull, int threads) {
+  return RenderWith(source, VaryingsShader(), width, height, cull, threads);
 }
 
 }  // namespace knurl::test

@@ -44,6 +44,10 @@ class TriangleListSource final : public GeometrySource {
 std::vector<uint32_t> CountCoverage(const std::vector<ClipVertex>& vertices, int width, int height,
                                     int threads = 2);
 
+// Renders `source` with `shader` (parameters: none) over a clear of -1, depth test on.
+FrameBuffer RenderWith(GeometrySource& source, TileShadeFn shader, int width, int height,
+                       CullMode cull = CullMode::kNone, int threads = 2);
+
 // Renders `source` with VaryingsShader (varyings 0..3 as RGBA) over a clear of -1, depth test on.
 FrameBuffer RenderVaryings(GeometrySource& source, int width, int height, CullMode cull = CullMode::kNone,
                            int threads = 2);
