@@ -20,13 +20,13 @@ FrameBuffer Render(const std::vector<ClipVertex>& vertices, TileShadeFn shader, 
   return RenderWith(source, shader, w, h);
 }
 
-// `count` triangles of about `size` pixels at random places, depths and clip w (so varyings are
+// `count` triangles about `size` pixels across at random places, depths and clip w (so varyings are
 // perspective-correct and their derivatives vary); every other one has the corners of the one
 // before, at the same depth or another, so pixels are owned by the first of equals and by nearer
 // triangles drawn later.
 std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), offset(-size, size);
+  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), jitter(-0.25 * size, 0.25 * size);
   std::uniform_real_distribution<float> depth(0.1f, 0.9f), clip_w(0.5f, 4.0f), value(-3.0f, 3.0f);
   std::vector<ClipVertex> vertices;
   for (int t = 0; t < count; ++t) {
@@ -38,7 +38,10 @@ std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned
         v = vertices[vertices.size() - 3];  // the same corner of the triangle before
         if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
       } else {
-        v = ScreenVertex(centre.x + offset(rng), centre.y + offset(rng), w, h, z, clip_w(rng));
+        // Corners spread over at least `size` pixels each way (a box beyond 16 pixels once size is
+        // 12), jittered.
+        const glm::dvec2 corner = glm::dvec2(k == 1 ? size : -size, k == 2 ? size : -size) * 0.5;
+        v = ScreenVertex(centre.x + corner.x + jitter(rng), centre.y + corner.y + jitter(rng), w, h, z, clip_w(rng));
       }
       v.varyings[0] = value(rng), v.varyings[1] = value(rng), v.varyings[2] = 0.0f, v.varyings[3] = 1.0f;
       vertices.push_back(v);
