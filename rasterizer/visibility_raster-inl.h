@@ -51,6 +51,7 @@ constexpr int kVisibilityBoxPixels = 16;
 constexpr size_t kSampledTriangles = 16;
 
 constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;
+constexpr int32_t kNoOwner = -1;
 
 HWY_INLINE bool SmallTriangles(const TileShadeJob& job) {
   const size_t sampled = std::min(job.triangle_count, kSampledTriangles);
@@ -63,7 +64,8 @@ HWY_INLINE bool SmallTriangles(const TileShadeJob& job) {
   return 2 * small >= sampled;
 }
 
-// Pass 1's per-tile state: the owner of every pixel (-1: none), valid in the blocks marked touched.
+// Pass 1's per-tile state: the owner of every pixel (kNoOwner: none), valid in the blocks marked
+// touched.
 struct Owners {
   alignas(64) uint32_t of_pixel[kPixelsPerTile];
   uint64_t touched[kBlocksPerTile / 64] = {};
@@ -92,7 +94,7 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
     const uint64_t bit = uint64_t{1} << (block % 64);
     if (!(word & bit)) {
       word |= bit;
-      for (size_t i = 0; i < 16; i += n) hn::Store(hn::Set(di, -1), di, reinterpret_cast<int32_t*>(owners.of_pixel + block_offset + i));
+      for (size_t i = 0; i < 16; i += n) hn::Store(hn::Set(di, kNoOwner), di, reinterpret_cast<int32_t*>(owners.of_pixel + block_offset + i));
     }
     StoreToTile(depth, active, df, depth_ptr);
     const VF owner = hn::BitCast(df, hn::Set(di, static_cast<int32_t>(index)));
@@ -258,7 +260,7 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
       for (size_t i = 0; i < 16; i += n) {
         const size_t offset = static_cast<size_t>(block) * 16 + i;
         const VI owner = hn::Load(di, reinterpret_cast<const int32_t*>(owners.of_pixel + offset));
-        const auto owned = hn::Ne(owner, hn::Set(di, -1));
+        const auto owned = hn::Ne(owner, hn::Set(di, kNoOwner));
         hn::CompressStore(owner, owned, di, owner_of + queued);
         queued += hn::CompressStore(hn::Add(hn::Iota(di, 0), hn::Set(di, static_cast<int32_t>(offset))), owned, di,
                                     pixels + queued);
