@@ -14,7 +14,8 @@ class GeometrySource {
   virtual ~GeometrySource() = default;
   // Floats of varyings per vertex (<= kMaxVaryings).
   virtual int VaryingCount() const = 0;
-  // Called once per frame before EmitChunk, on the calling thread.
+  // Called once per frame before EmitChunk, on one thread of the renderer's task arena (its TBB
+  // loops run on the renderer's threads).
   virtual void Prepare() {}
   virtual size_t ChunkCount() const = 0;
   // Emits chunk `chunk`'s triangles, in a fixed order. Called concurrently for different chunks.

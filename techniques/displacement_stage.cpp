@@ -6,6 +6,8 @@
 #include <string>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 #include "techniques/height_points.h"
 #include "techniques/micro_vertex_displacement.h"
 #include "techniques/patch_interpolation.h"
@@ -17,6 +19,8 @@ namespace {
 // Micro-triangles per front-end chunk: keeps a wave of chunks (8 per thread) within ~30 MB of
 // binned triangles while giving each thread many chunks to balance.
 constexpr size_t kMicroTrianglesPerChunk = 16384;
+// Patches planned per TBB task: a plan costs well under a microsecond.
+constexpr size_t kPatchesPlannedPerTask = 512;
 
 // Lexicographic order of positions: both triangles sharing an edge (even across a UV seam, where
 // the vertices are duplicated) walk it from the same end, so its points are computed identically.
@@ -161,15 +165,24 @@ void DisplacedSurfaceSource::ComputeUvGradients() {
 void DisplacedSurfaceSource::Prepare() {
   const size_t triangle_patches = triangles_.size() / 3;
   plans_.resize(PatchCount());
+  // Plans are independent of each other: planned in parallel (serial, planning was 2 % of
+  // bench-sphere D's frame at 2 threads, all of it on one thread), counted after.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, plans_.size(), kPatchesPlannedPerTask),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t patch = range.begin(); patch != range.end(); ++patch) {
+                        plans_[patch] = patch < triangle_patches ? PlanTriangle(patch)
+                                                                 : PlanQuad(patch - triangle_patches);
+                      }
+                    });
   micro_triangles_ = frustum_culled_ = back_face_culled_ = 0;
   for (size_t patch = 0; patch < plans_.size(); ++patch) {
-    const PatchPlan plan = patch < triangle_patches ? PlanTriangle(patch) : PlanQuad(patch - triangle_patches);
-    plans_[patch] = plan;
-    if (plan.culled) continue;
+    const PatchPlan& plan = plans_[patch];
+    frustum_culled_ += plan.cull == Cull::kFrustum;
+    back_face_culled_ += plan.cull == Cull::kBackFace;
+    if (plan.cull != Cull::kKept) continue;
     micro_triangles_ += patch < triangle_patches
                             ? PatternTriangleCount({plan.outer[0], plan.outer[1], plan.outer[2]}, plan.inner)
                             : 2 * static_cast<size_t>(plan.inner) * plan.inner;
-    // Stop counting at the cap: a request a million times too fine fails as fast as one just above.
     if (micro_triangles_ > settings_.max_micro_triangles) {
       throw std::runtime_error("displacement: this view dices into more than " +
                                std::to_string(settings_.max_micro_triangles) +
@@ -179,31 +192,26 @@ void DisplacedSurfaceSource::Prepare() {
   }
 }
 
-DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t patch) {
+DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t patch) const {
   const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1], triangles_[3 * patch + 2]};
   const std::array<int, 3> outer = {EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[0])};
   const int inner = std::max({outer[0], outer[1], outer[2]});
   PatchPlan plan{{static_cast<uint8_t>(outer[0]), static_cast<uint8_t>(outer[1]), static_cast<uint8_t>(outer[2])},
-                 static_cast<uint8_t>(inner), false};
+                 static_cast<uint8_t>(inner), Cull::kKept};
   if (CulledByFrustum(c)) {
-    ++frustum_culled_;
-    plan.culled = true;
+    plan.cull = Cull::kFrustum;
   } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
-    ++back_face_culled_;
-    plan.culled = true;
+    plan.cull = Cull::kBackFace;
   }
   return plan;
 }
 
-DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch) {
+DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch) const {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
   const int level =
       std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
-  PatchPlan plan{{static_cast<uint8_t>(level), 0, 0}, static_cast<uint8_t>(level), false};
-  if (CulledByFrustum(c)) {
-    ++frustum_culled_;
-    plan.culled = true;
-  }
+  PatchPlan plan{{static_cast<uint8_t>(level), 0, 0}, static_cast<uint8_t>(level), Cull::kKept};
+  if (CulledByFrustum(c)) plan.cull = Cull::kFrustum;
   return plan;
 }
 
@@ -381,7 +389,7 @@ float ReferenceMapCondition(const glm::vec3& p0, const glm::vec3& p1, const glm:
 void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
   const size_t end = std::min(PatchCount(), (chunk + 1) * patches_per_chunk_);
   for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
-    if (plans_[patch].culled) continue;
+    if (plans_[patch].cull != Cull::kKept) continue;
     DicePatch(patch, tls_vertices, tls_triangles);
     sink.AddIndexed(tls_vertices, tls_triangles);
   }
@@ -426,7 +434,8 @@ void DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& ve
 // The margin keeps nearly edge-on micro-triangles away from the orientation flip that snapping to
 // 1/256 px could cause. The bound is loose where tightness would need dicing: a height field whose
 // slopes reach 1 (45 degree micro-facets) leaves only patches seen nearly from behind.
-bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const std::array<int, 3>& outer, int inner) {
+bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const std::array<int, 3>& outer,
+                                                int inner) const {
   // sin(2 degrees): a 1 px micro-triangle then keeps a projected area of ~0.017 px^2, above the
   // ~0.007 px^2 its three vertices can move by when snapped to 1/256 px.
   constexpr float kMarginRadians = 0.035f;

@@ -68,7 +68,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
                          int viewport_width, int viewport_height);
 
   int VaryingCount() const override { return kSurfaceVaryingCount; }
-  // Plans every patch (culling, edge levels) and counts the micro-triangles; throws
+  // Plans every patch (culling, edge levels; in parallel) and counts the micro-triangles; throws
   // std::runtime_error naming the cap as soon as the count passes settings.max_micro_triangles.
   void Prepare() override;
   size_t ChunkCount() const override;
@@ -83,23 +83,24 @@ class DisplacedSurfaceSource final : public GeometrySource {
   size_t MicroTriangleCount() const { return micro_triangles_; }
   size_t FrustumCulledPatches() const { return frustum_culled_; }
   size_t BackFaceCulledPatches() const { return back_face_culled_; }
-  bool PatchCulled(size_t patch) const { return plans_[patch].culled; }
+  bool PatchCulled(size_t patch) const { return plans_[patch].cull != Cull::kKept; }
 
   // Conservative bound of the displacement (largest |offset| along the normal).
   float MaxDisplacement() const { return max_displacement_; }
 
  private:
+  enum class Cull : uint8_t { kKept, kFrustum, kBackFace };
   struct PatchPlan {
     std::array<uint8_t, 3> outer;  // levels of edges 0-1, 1-2, 2-0 (quads: unused)
     uint8_t inner;                 // inner level (quads: the level)
-    bool culled;
+    Cull cull;
   };
-  PatchPlan PlanTriangle(size_t patch);
-  PatchPlan PlanQuad(size_t patch);
+  PatchPlan PlanTriangle(size_t patch) const;
+  PatchPlan PlanQuad(size_t patch) const;
   void DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
-  bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner);
+  bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
   int EdgeLevel(uint32_t a, uint32_t b) const;
   HeightMap Map() const { return {height_, settings_.convention}; }
   // A patch's micro-vertices between interpolation and displacement: where each is, its LOD group
