@@ -1,7 +1,8 @@
 // Texel gathers for the samplers (one 32-bit texel per lane, one 64-bit texel pair per lane of a
 // half vector, or a footprint row's two adjacent texels), and the coordinate bound and
 // float-to-index conversions before them. AVX-512 and SSE4 use gathers (on AVX-512 a footprint
-// row's texel pairs as 64-bit elements). On AVX2 the lanes are loaded one by one and assembled:
+// row's texel pairs as 64-bit elements), except for a paired texture's footprint row, four texels
+// per lane, which AVX-512 loads lane by lane as AVX2 does. On AVX2 the lanes are loaded one by one and assembled:
 // AMD Zen's vpgatherdd ymm is microcoded (39 micro-ops, 28 cycles of latency on Zen 3, against 8
 // loads and 8 inserts here), and a trilinear sample's eight gathers alone overflow the core's
 // reorder buffer, so no two samples' fetches overlap. Results are the same bits either way; the
@@ -26,11 +27,11 @@ namespace HWY_NAMESPACE {
 
 #if HWY_TARGET != HWY_SCALAR
 
-#if HWY_TARGET == HWY_AVX2
+#if HWY_TARGET == HWY_AVX2 || (HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3)
 // The lanes of `index` in memory, for lane-by-lane loads. The empty asm says the array may have
 // changed, so the compiler reloads each index with one load instead of extracting the lanes from
 // the register (GCC's choice otherwise: vpextrd, two micro-ops on Zen, and then it spills them).
-HWY_INLINE void StoreLaneIndices(VI index, int32_t (&at)[8]) {
+HWY_INLINE void StoreLaneIndices(VI index, int32_t (&at)[hn::MaxLanes(DI())]) {
   hn::Store(index, DI(), at);
   asm("" : "+m"(at));
 }
@@ -148,7 +149,11 @@ HWY_INLINE TexelRow GatherTexelRow(const uint32_t* HWY_RESTRICT base, VI index) 
 }
 
 // GatherTexelRow of a paired texture (two 32-bit texels per 64-bit word): the first and second
-// textures' left and right texels. On AVX2 one 128-bit load per lane and a 4x4 transpose.
+// textures' left and right texels. On AVX2 and AVX-512 one 128-bit load per lane and a 4x4
+// transpose: on AVX-512 that is 16 loads where the gathers took 32 elements, and bench-wall N's
+// frame took 0.86x the time of the gathers' (Zen 5, 1 thread; 0.94x on bench-sphere N, 0.90x on
+// bench-wall D). Gathering 64-bit words lane by lane instead (GatherWordHalves) was 1.01-1.03x:
+// the loads win by fetching twice the bytes per element, not by being loads.
 struct TexelPairRow {
   VU first_left, second_left, first_right, second_right;
 };
@@ -166,6 +171,23 @@ HWY_INLINE TexelPairRow GatherTexelPairRow(const uint64_t* HWY_RESTRICT base, VI
   const __m256i rights01 = _mm256_unpackhi_epi32(y0, y1), rights23 = _mm256_unpackhi_epi32(y2, y3);
   return {VU{_mm256_unpacklo_epi64(lefts01, lefts23)}, VU{_mm256_unpackhi_epi64(lefts01, lefts23)},
           VU{_mm256_unpacklo_epi64(rights01, rights23)}, VU{_mm256_unpackhi_epi64(rights01, rights23)}};
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  alignas(64) int32_t at[16];
+  StoreLaneIndices(index, at);
+  const auto load = [&](int i) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + at[i])); };
+  // y_j holds lanes j, j + 4, j + 8, j + 12 in its four 128-bit parts: the in-part transpose puts
+  // lanes 4k .. 4k + 3 in part k.
+  const auto four = [&](int j) {
+    __m512i y = _mm512_castsi128_si512(load(j));
+    y = _mm512_inserti32x4(y, load(j + 4), 1);
+    y = _mm512_inserti32x4(y, load(j + 8), 2);
+    return _mm512_inserti32x4(y, load(j + 12), 3);
+  };
+  const __m512i y0 = four(0), y1 = four(1), y2 = four(2), y3 = four(3);
+  const __m512i lefts01 = _mm512_unpacklo_epi32(y0, y1), lefts23 = _mm512_unpacklo_epi32(y2, y3);
+  const __m512i rights01 = _mm512_unpackhi_epi32(y0, y1), rights23 = _mm512_unpackhi_epi32(y2, y3);
+  return {VU{_mm512_unpacklo_epi64(lefts01, lefts23)}, VU{_mm512_unpackhi_epi64(lefts01, lefts23)},
+          VU{_mm512_unpacklo_epi64(rights01, rights23)}, VU{_mm512_unpackhi_epi64(rights01, rights23)}};
 #else
   // The right texels' words are the next ones: the same indices from base + 1, no add.
   const TexelPairs left = GatherTexelPairs(base, index);
