@@ -23,6 +23,10 @@ struct SceneRenderer::ObjectDraw {
 
 namespace {
 
+// Albedo maps up to this size also get the vertical-pairs layout (twice the texels' memory: 8 MB
+// of 1024^2 level 0, 128 MB of 4096^2); larger ones are sampled from the plain layout only.
+constexpr int kMaxVerticalPairsSize = 4096;
+
 Texture SolidTexture(uint32_t texel, const char* name) {
   TextureLevel level{1, 1, {texel}};
   return MakeMipmappedTexture(level, 4, ColorSpace::kLinear, WrapMode::kRepeat, name);
@@ -92,6 +96,12 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     if (maps_at_one_coordinate && object.material.albedo && object.material.normal && !two_channel &&
         !object.material.normal_cube && PackedTexture::CanPair(*object.material.albedo, *object.material.normal)) {
       draw->params.albedo_normal = Paired(object.material.albedo, object.material.normal);
+    }
+    const Texture* albedo = object.material.albedo.get();
+    if (albedo && draw->params.albedo_normal.level_count == 0 && albedo->format == TexelFormat::kRgba8 &&
+        albedo->color_space == ColorSpace::kLinear && draw->params.albedo.power_of_two_repeat &&
+        albedo->levels[0].width <= kMaxVerticalPairsSize && albedo->levels[0].height <= kMaxVerticalPairsSize) {
+      draw->params.albedo_pairs = Packed(object.material.albedo, PackedTexture::Layout::kRgba8VerticalPairs);
     }
     draw->params.height = object.material.height
                               ? Packed(object.material.height, PackedTexture::Layout::kHeightFootprint)

@@ -344,6 +344,9 @@ struct SurfaceFunctor {
 
   // The albedo texel times glTF's baseColorFactor.
   HWY_INLINE Rgba Albedo(VF u, VF v, const UvFootprint& uv) const {
+    if (p.albedo_pairs.level_count > 0 && p.max_anisotropy <= 1) {
+      return WithAlbedoFactor(SampleTrilinearVerticalPairs(p.albedo_pairs, u, v, LodOf(p.albedo_pairs, uv)));
+    }
     return WithAlbedoFactor(SampleSurfaceTexture(p.albedo, u, v, uv, p.max_anisotropy));
   }
   HWY_INLINE Rgba WithAlbedoFactor(Rgba a) const {

@@ -64,6 +64,10 @@ struct SurfaceParams {
   // both are linear RGBA8 of one size: fetched together at the shading coordinate. level_count 0:
   // not paired.
   TextureView albedo_normal;
+  // The albedo as vertical texel pairs (PackedTexture::Layout::kRgba8VerticalPairs) where it is
+  // linear RGBA8 repeating on power-of-two sizes, for the techniques that fetch it alone.
+  // level_count 0: none.
+  TextureView albedo_pairs;
   TextureView height;          // kHeightFootprint layout
   glm::vec3 eye{0.0f};         // world-space camera position
   Lighting light;

@@ -363,6 +363,39 @@ HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
   return LerpRgba(near, SampleBilinear(t, m.level1, u, v), m.blend);
 }
 
+// Bilinear RGBA8 from a kRgba8VerticalPairs view (PackedTexture): each lane's footprint is the
+// texel pairs at its top-left texel and the one right of it, one 128-bit load (GatherTexelPairRow)
+// where the kRgba8 view takes two 64-bit gather elements per row. The pair's lower texel is the
+// footprint's bottom row only where that row is the top row + 1 wrapped, which the repeat wrap
+// of a power-of-two view guarantees (Footprint's AND; the caller checks power_of_two_repeat). A
+// lane whose +x texel wraps to column 0 takes both columns' pairs apart.
+HWY_INLINE FixedRgba SampleBilinearVerticalPairsFixed(const TextureView& t, VI level, VF u, VF v) {
+  const DI di;
+  const BilinearFootprint f = Footprint<true>(t, LevelsOf(t, level), u, v, true);
+  const VI wx = FixedWeight(f.fx), wy = FixedWeight(f.fy);
+  const uint64_t* pairs = reinterpret_cast<const uint64_t*>(t.texels);
+  FixedRgba top, bottom;
+  if (hn::AllTrue(di, hn::Eq(f.i10, hn::Add(f.i00, hn::Set(di, 1))))) {
+    const TexelPairRow footprint = GatherTexelPairRow(pairs, f.i00);
+    top = LerpFixedRgba(FixedFromTexels(footprint.first_left), FixedFromTexels(footprint.first_right), wx);
+    bottom = LerpFixedRgba(FixedFromTexels(footprint.second_left), FixedFromTexels(footprint.second_right), wx);
+  } else {
+    const TexelPairs left = GatherTexelPairs(pairs, f.i00), right = GatherTexelPairs(pairs, f.i10);
+    top = LerpFixedRgba(FixedFromTexels(left.first), FixedFromTexels(right.first), wx);
+    bottom = LerpFixedRgba(FixedFromTexels(left.second), FixedFromTexels(right.second), wx);
+  }
+  return LerpFixedRgba(top, bottom, wy);
+}
+
+// SampleTrilinear of the texture a kRgba8VerticalPairs view holds, with the same footprint,
+// weights and fixed-point filter: the same results.
+HWY_INLINE Rgba SampleTrilinearVerticalPairs(const TextureView& t, VF u, VF v, VF lod) {
+  const MipPair m = SelectMips(t, lod);
+  const FixedRgba near = SampleBilinearVerticalPairsFixed(t, m.level0, u, v);
+  if (hn::AllTrue(DF(), hn::Eq(m.blend, hn::Zero(DF())))) return FromFixed(near);  // as in SampleTrilinear
+  return FromFixed(LerpFixedRgba(near, SampleBilinearVerticalPairsFixed(t, m.level1, u, v), FixedWeight(m.blend)));
+}
+
 // SampleTrilinear of both textures of a paired view (PackedTexture's two-texture constructor) at
 // the same coordinate: the same footprint, weights and fixed-point filter as SampleTrilinear on
 // each, so the results are identical to two SampleTrilinear calls, with half the gather elements.

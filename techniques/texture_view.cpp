@@ -61,9 +61,13 @@ void PackedTexture::Allocate(size_t words) {
 
 PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
   const size_t total = LayOutLevels(texture);
+  if (layout == Layout::kRgba8VerticalPairs &&
+      (texture.format != TexelFormat::kRgba8 || texture.color_space != ColorSpace::kLinear)) {
+    throw std::invalid_argument("texture '" + texture.name + "': vertical texel pairs need linear RGBA8");
+  }
   // 16 spare texels: a gather never reads past the end even for a garbage lane index (RG8 gathers
   // read 4 bytes at a texel's 2, so the last texel needs 2 bytes after it too).
-  const size_t bytes_per_texel = layout == Layout::kRg8 ? 2 : 4;
+  const size_t bytes_per_texel = layout == Layout::kRg8 ? 2 : layout == Layout::kRgba8VerticalPairs ? 8 : 4;
   Allocate(((total + kSpareTexels) * bytes_per_texel + sizeof(uint32_t) - 1) / sizeof(uint32_t));
   uint8_t* const bytes = reinterpret_cast<uint8_t*>(storage_.get());
   view_.format = layout == Layout::kRg8 ? TexelFormat::kRg8 : TexelFormat::kRgba8;
@@ -82,6 +86,13 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
             const uint32_t texel = level.Rgba(i);
             bytes[2 * (offset + i)] = static_cast<uint8_t>(texel & 0xFFu);
             bytes[2 * (offset + i) + 1] = static_cast<uint8_t>((texel >> 8) & 0xFFu);
+            break;
+          }
+          case Layout::kRgba8VerticalPairs: {
+            const int y1 = WrapIndex(y + 1, level.height, texture.wrap);
+            uint32_t* pair = storage_.get() + 2 * (offset + i);
+            pair[0] = level.Rgba(i);
+            pair[1] = level.Rgba(static_cast<size_t>(y1) * level.width + x);
             break;
           }
           case Layout::kHeightFootprint: {

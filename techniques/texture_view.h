@@ -39,6 +39,10 @@ class PackedTexture {
     kRgba8,            // the texels as they are
     kHeightFootprint,  // byte j of texel (x, y) = R of (x, y), (x+1, y), (x, y+1), (x+1, y+1)
     kRg8,              // R and G only, 2 bytes per texel (B and A of an RGBA8 texture are dropped)
+    // Two words per texel: word 2i texel (x, y), word 2i + 1 the texel below it, (x, y + 1) wrapped,
+    // so one 128-bit load at texel i's pair fetches its whole bilinear footprint (SampleTrilinearVerticalPairs;
+    // no other sampler reads this layout). Linear RGBA8 only (throws otherwise).
+    kRgba8VerticalPairs,
   };
   PackedTexture() = default;
   PackedTexture(const Texture& texture, Layout layout);

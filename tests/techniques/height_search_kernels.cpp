@@ -183,6 +183,17 @@ std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView& pa
   return out;
 }
 
+std::vector<glm::vec4> TrilinearVerticalPairs(const TextureView& pairs, const std::vector<glm::vec2>& uv,
+                                               const std::vector<float>& lods) {
+  const DF df;
+  std::vector<glm::vec4> out(uv.size());
+  for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
+    const VF lod = LoadLanes(lods, i, [](float x) { return x; });
+    StoreRgba(kn::SampleTrilinearVerticalPairs(pairs, LoadU(uv, i), LoadV(uv, i), lod), i, out);
+  }
+  return out;
+}
+
 std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<int>& levels,
                                   const std::vector<glm::vec2>& uv, bool power_of_two_repeat_known) {
   const DF df;
@@ -293,6 +304,10 @@ std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView&, c
                                                            const std::vector<float>&) {
   return {};
 }
+std::vector<glm::vec4> TrilinearVerticalPairs(const TextureView&, const std::vector<glm::vec2>&,
+                                               const std::vector<float>&) {
+  return {};
+}
 #endif  // HWY_TARGET != HWY_SCALAR
 
 }  // namespace HWY_NAMESPACE
@@ -324,6 +339,7 @@ HWY_EXPORT(HardShadow);
 HWY_EXPORT(Bilinear);
 HWY_EXPORT(Trilinear);
 HWY_EXPORT(TrilinearPair);
+HWY_EXPORT(TrilinearVerticalPairs);
 HWY_EXPORT(HeightBilinear);
 HWY_EXPORT(QuadLod);
 HWY_EXPORT(Log2s);
@@ -356,6 +372,10 @@ std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const Textur
                                                                     const std::vector<glm::vec2>& uv,
                                                                     const std::vector<float>& lods) {
   return HWY_DYNAMIC_DISPATCH(TrilinearPair)(paired, uv, lods);
+}
+std::vector<glm::vec4> RunSampleTrilinearVerticalPairs(const TextureView& pairs, const std::vector<glm::vec2>& uv,
+                                                       const std::vector<float>& lods) {
+  return HWY_DYNAMIC_DISPATCH(TrilinearVerticalPairs)(pairs, uv, lods);
 }
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,
                                            const std::vector<int>& levels,

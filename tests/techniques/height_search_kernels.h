@@ -79,6 +79,10 @@ std::vector<std::pair<glm::vec4, glm::vec4>> RunSampleTrilinearPair(const Textur
                                                                     const std::vector<glm::vec2>& uv,
                                                                     const std::vector<float>& lods);
 
+// SampleTrilinearVerticalPairs of a kRgba8VerticalPairs view at uv[i] with LOD lods[i].
+std::vector<glm::vec4> RunSampleTrilinearVerticalPairs(const TextureView& pairs, const std::vector<glm::vec2>& uv,
+                                                       const std::vector<float>& lods);
+
 // SampleHeightBilinear (a PackedTexture of Layout::kHeightFootprint) at uv[i] on levels[i]; with
 // power_of_two_repeat_known, its instantiation for a map the caller knows to wrap by AND.
 std::vector<float> RunSampleHeightBilinear(const TextureView& texture,

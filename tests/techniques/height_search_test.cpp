@@ -626,6 +626,35 @@ TEST_CASE("a paired texture samples both textures exactly as SampleTrilinear sam
   });
 }
 
+TEST_CASE("the vertical-pairs layout samples exactly as SampleTrilinear samples the texture",
+          "[height_search][sampler]") {
+  const Texture texture = RandomTexture(71, WrapMode::kRepeat, ColorSpace::kLinear);
+  const PackedTexture pairs(texture, PackedTexture::Layout::kRgba8VerticalPairs);
+  const PackedTexture alone(texture, PackedTexture::Layout::kRgba8);
+  REQUIRE(pairs.View().power_of_two_repeat);
+  // Random points (lanes on unrelated texels: most batches have a lane whose +x texel wraps to
+  // column 0, which fetches the two columns apart), and a coherent grid across the texture's last
+  // row and column and their wrap (whole batches on adjacent texels: the one-load footprints).
+  SamplePoints p = RandomSamplePoints(1000, 72, static_cast<int>(texture.levels.size()));
+  for (int j = 0; j < 32; ++j) {
+    for (int i = 0; i < 32; ++i) {
+      p.uv.push_back({0.9f + i * 0.011f, 0.85f + j * 0.013f});
+      p.lods.push_back(0.25f + 0.01f * j);
+    }
+  }
+  ForEachTarget([&] {
+    const std::vector<glm::vec4> from_pairs = RunSampleTrilinearVerticalPairs(pairs.View(), p.uv, p.lods);
+    const std::vector<glm::vec4> expected = RunSampleTrilinear(alone.View(), p.uv, p.lods);
+    REQUIRE(from_pairs.size() == p.uv.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < p.uv.size(); ++i) differing += from_pairs[i] != expected[i];
+    CHECK(differing == 0);
+  });
+  CHECK_THROWS_WITH(PackedTexture(RandomTexture(73, WrapMode::kRepeat, ColorSpace::kSrgb),
+                                  PackedTexture::Layout::kRgba8VerticalPairs),
+                    Catch::Matchers::Contains("vertical texel pairs need linear RGBA8"));
+}
+
 TEST_CASE("only linear RGBA8 textures of one size, level chain and wrap pair", "[sampler]") {
   const Texture base = RandomTexture(61, WrapMode::kRepeat, ColorSpace::kLinear);
   CHECK(PackedTexture::CanPair(base, RandomTexture(62, WrapMode::kRepeat, ColorSpace::kLinear)));
