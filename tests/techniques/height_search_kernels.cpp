@@ -157,15 +157,21 @@ std::vector<glm::vec4> Bilinear(const TextureView& texture, const std::vector<in
   return out;
 }
 
-std::vector<glm::vec4> Trilinear(const TextureView& texture, const std::vector<glm::vec2>& uv,
-                                 const std::vector<float>& lods) {
+// sample(u, v, lod) -> Rgba at uv[i] with LOD lods[i].
+template <class Sample>
+std::vector<glm::vec4> SampleAtLods(const Sample& sample, const std::vector<glm::vec2>& uv, const std::vector<float>& lods) {
   const DF df;
   std::vector<glm::vec4> out(uv.size());
   for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
     const VF lod = LoadLanes(lods, i, [](float x) { return x; });
-    StoreRgba(kn::SampleTrilinear(texture, LoadU(uv, i), LoadV(uv, i), lod), i, out);
+    StoreRgba(sample(LoadU(uv, i), LoadV(uv, i), lod), i, out);
   }
   return out;
+}
+
+std::vector<glm::vec4> Trilinear(const TextureView& texture, const std::vector<glm::vec2>& uv,
+                                 const std::vector<float>& lods) {
+  return SampleAtLods([&](VF u, VF v, VF lod) { return kn::SampleTrilinear(texture, u, v, lod); }, uv, lods);
 }
 
 std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView& paired, const std::vector<glm::vec2>& uv,
@@ -185,13 +191,8 @@ std::vector<std::pair<glm::vec4, glm::vec4>> TrilinearPair(const TextureView& pa
 
 std::vector<glm::vec4> TrilinearVerticalPairs(const TextureView& pairs, const std::vector<glm::vec2>& uv,
                                                const std::vector<float>& lods) {
-  const DF df;
-  std::vector<glm::vec4> out(uv.size());
-  for (size_t i = 0; i < uv.size(); i += hn::Lanes(df)) {
-    const VF lod = LoadLanes(lods, i, [](float x) { return x; });
-    StoreRgba(kn::SampleTrilinearVerticalPairs(pairs, LoadU(uv, i), LoadV(uv, i), lod), i, out);
-  }
-  return out;
+  return SampleAtLods([&](VF u, VF v, VF lod) { return kn::SampleTrilinearVerticalPairs(pairs, u, v, lod); }, uv,
+                      lods);
 }
 
 std::vector<float> HeightBilinear(const TextureView& texture, const std::vector<int>& levels,
