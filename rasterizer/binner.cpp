@@ -41,8 +41,8 @@ void Binner::Add(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) 
 template <class SetupFn>
 void Binner::SetupAndBinWith(SetupFn setup) {
   const size_t offset = arena_used_;
-  if (offset + record_bytes_ > arena_.size()) {
-    if (offset + record_bytes_ > kMaxArenaBytes) {
+  if (offset + record_bytes_ + kArenaReadPadding > arena_.size()) {
+    if (offset + record_bytes_ + kArenaReadPadding > kMaxArenaBytes) {
       throw std::length_error("binner: a chunk exceeded 4 GiB of triangles");
     }
     // Grown geometrically: a resize per triangle would zero every record first.

@@ -14,6 +14,10 @@
 
 namespace knurl {
 
+// Readable bytes past the last record of an arena: the visibility pass loads each lane's record
+// 64 bytes at a time, and the last load may pass the record's end.
+constexpr size_t kArenaReadPadding = 64;
+
 struct BinnerConfig {
   Viewport viewport;
   int tiles_x = 0;

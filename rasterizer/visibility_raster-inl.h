@@ -32,6 +32,7 @@
 
 #include <hwy/highway.h>
 
+#include "rasterizer/binner.h"
 #include "rasterizer/fragments-inl.h"
 #include "rasterizer/tile_raster-inl.h"
 
@@ -155,6 +156,62 @@ HWY_INLINE LanePlane GatherPlane(const std::byte* arena, VI triangle_offset, siz
   return {hn::GatherOffset(df, base, at), hn::GatherOffset(df, base, hn::Add(at, hn::Set(di, 4))),
           hn::GatherOffset(df, base, hn::Add(at, hn::Set(di, 8)))};
 }
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// What pass 2 reads of each lane's triangle record (min_x, min_y through the last varying plane) is
+// one run of floats; on AVX-512 each lane loads its run 16 floats at a time and a 16x16 transpose
+// gives a vector per float, instead of a 16-element gather per float (41 of them for 12 varyings).
+constexpr size_t kRunStart = offsetof(TriangleSetup, min_x);
+constexpr size_t kRunMinXy = 0;  // min_x, min_y: int16 halves of one word
+constexpr size_t kRunInvW = (offsetof(TriangleSetup, inv_w) - kRunStart) / sizeof(float);
+constexpr size_t kRunPlanes = (sizeof(TriangleSetup) - kRunStart) / sizeof(float);
+static_assert(offsetof(TriangleSetup, min_y) == kRunStart + 2 && kRunStart % sizeof(float) == 0);
+constexpr size_t kRunFloats = (kRunPlanes + 3 * kMaxVaryings + 15) / 16 * 16;  // whole blocks
+static_assert(kArenaReadPadding >= 16 * sizeof(float), "a block's load may pass the last record's end");
+
+// out[k] = lane k of each row: 64 in-lane and cross-lane shuffles.
+HWY_INLINE void Transpose16(const __m512 (&rows)[16], __m512* out) {
+  __m512 a[16], b[16];
+  for (int m = 0; m < 8; ++m) {  // a[2m], a[2m + 1]: rows 2m, 2m + 1 interleaved (elements 4q..4q+1, 4q+2..4q+3)
+    a[2 * m] = _mm512_unpacklo_ps(rows[2 * m], rows[2 * m + 1]);
+    a[2 * m + 1] = _mm512_unpackhi_ps(rows[2 * m], rows[2 * m + 1]);
+  }
+  for (int p = 0; p < 4; ++p) {  // b[4p + e], part q: element 4q + e of rows 4p .. 4p + 3
+    const __m512d lo = _mm512_castps_pd(a[4 * p]), lo2 = _mm512_castps_pd(a[4 * p + 2]);
+    const __m512d hi = _mm512_castps_pd(a[4 * p + 1]), hi2 = _mm512_castps_pd(a[4 * p + 3]);
+    b[4 * p] = _mm512_castpd_ps(_mm512_unpacklo_pd(lo, lo2));
+    b[4 * p + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(lo, lo2));
+    b[4 * p + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(hi, hi2));
+    b[4 * p + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(hi, hi2));
+  }
+  for (int e = 0; e < 4; ++e) {  // element 4q + e: part q of b[e], b[4 + e], b[8 + e], b[12 + e]
+    const __m512 c_lo = _mm512_shuffle_f32x4(b[e], b[4 + e], _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 c_hi = _mm512_shuffle_f32x4(b[e], b[4 + e], _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 d_lo = _mm512_shuffle_f32x4(b[8 + e], b[12 + e], _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 d_hi = _mm512_shuffle_f32x4(b[8 + e], b[12 + e], _MM_SHUFFLE(3, 2, 3, 2));
+    out[e] = _mm512_shuffle_f32x4(c_lo, d_lo, _MM_SHUFFLE(2, 0, 2, 0));
+    out[4 + e] = _mm512_shuffle_f32x4(c_lo, d_lo, _MM_SHUFFLE(3, 1, 3, 1));
+    out[8 + e] = _mm512_shuffle_f32x4(c_hi, d_hi, _MM_SHUFFLE(2, 0, 2, 0));
+    out[12 + e] = _mm512_shuffle_f32x4(c_hi, d_hi, _MM_SHUFFLE(3, 1, 3, 1));
+  }
+}
+
+// run[k] = float k of each lane's run, for k < kRunPlanes + 3 * varying_count.
+HWY_INLINE void LoadRuns(const std::byte* arena, VI triangle_offset, int varying_count, VF* run) {
+  alignas(64) int32_t at[16];
+  hn::Store(triangle_offset, DI(), at);
+  const size_t blocks = (kRunPlanes + 3 * static_cast<size_t>(varying_count) + 15) / 16;
+  for (size_t block = 0; block < blocks; ++block) {
+    __m512 rows[16];
+    for (int i = 0; i < 16; ++i) {
+      rows[i] = _mm512_loadu_ps(reinterpret_cast<const float*>(arena + at[i] + kRunStart) + 16 * block);
+    }
+    __m512 columns[16];
+    Transpose16(rows, columns);
+    for (int k = 0; k < 16; ++k) run[16 * block + k] = VF{columns[k]};
+  }
+}
+#endif
+
 // The same operations as Fragments::Varying and RasterizeTile's 1/w, lane by lane.
 HWY_INLINE VF PlaneAt(const LanePlane& p, VF rel_x, VF rel_y) { return hn::MulAdd(p.dy, rel_y, hn::MulAdd(p.dx, rel_x, p.c)); }
 HWY_INLINE VF WAt(const LanePlane& inv_w, VF rel_x, VF rel_y) { return hn::Div(hn::Set(DF(), 1.0f), PlaneAt(inv_w, rel_x, rel_y)); }
@@ -178,9 +235,22 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
   const VI y = hn::Add(hn::Set(di, job.tile_y0),
                        hn::Add(hn::ShiftLeft<2>(hn::ShiftRight<4>(block)),
                                hn::Or(hn::And(hn::ShiftRight<1>(lane), one), hn::And(hn::ShiftRight<2>(lane), two))));
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  VF run[kRunFloats];
+  LoadRuns(job.arena, triangle, varying_count, run);
+  const auto plane = [&](size_t first) { return LanePlane{run[first], run[first + 1], run[first + 2]}; };
+  const VI min_xy = hn::BitCast(di, run[kRunMinXy]);
+  const LanePlane inv_w = plane(kRunInvW);
+  const auto varying_plane = [&](int k) { return plane(kRunPlanes + 3 * static_cast<size_t>(k)); };
+#else
   const VI min_xy = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(job.arena),
                                      hn::Add(triangle, hn::Set(di, static_cast<int32_t>(offsetof(TriangleSetup, min_x)))));
   static_assert(offsetof(TriangleSetup, min_y) == offsetof(TriangleSetup, min_x) + 2);
+  const LanePlane inv_w = GatherPlane(job.arena, triangle, offsetof(TriangleSetup, inv_w));
+  const auto varying_plane = [&](int k) {
+    return GatherPlane(job.arena, triangle, sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(k));
+  };
+#endif
   const VI min_x = hn::ShiftRight<16>(hn::ShiftLeft<16>(min_xy)), min_y = hn::ShiftRight<16>(min_xy);
   const auto rel = [&](VI at, VI from) { return hn::ConvertTo(df, hn::Sub(at, from)); };
 
@@ -189,14 +259,13 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
   in.x = hn::Add(hn::ConvertTo(df, x), hn::Set(df, 0.5f));
   in.y = hn::Add(hn::ConvertTo(df, y), hn::Set(df, 0.5f));
   in.depth = hn::GatherIndex(df, job.depth, pixel);  // the owner's, written by pass 1
-  const LanePlane inv_w = GatherPlane(job.arena, triangle, offsetof(TriangleSetup, inv_w));
   in.w = WAt(inv_w, in.rel_x, in.rel_y);
   in.active = hn::FirstN(df, hn::Lanes(df));
   in.planes = nullptr;
   VF varyings[kMaxVaryings];
   LanePlane differentiated[2];
   for (int k = 0; k < varying_count; ++k) {
-    const LanePlane p = GatherPlane(job.arena, triangle, sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(k));
+    const LanePlane p = varying_plane(k);
     varyings[k] = hn::Mul(PlaneAt(p, in.rel_x, in.rel_y), in.w);
     if (k == Functor::kDerivativeVarying || k == Functor::kDerivativeVarying + 1) {
       differentiated[k - Functor::kDerivativeVarying] = p;

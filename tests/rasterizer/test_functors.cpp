@@ -102,9 +102,10 @@ struct Derivatives {
   }
 };
 
-// Varyings 0 and 1 with the derivatives the tile raster's quads give them: (v0, ddx v0, ddy v1, v1),
-// for visibility_raster-inl.h, whose per-pixel functor (kPixelsAlone) reads them from
-// Fragments::quad_derivatives instead.
+// Varyings 0 and 1 with the derivatives the tile raster's quads give them: (v0, ddx v0, ddy v1,
+// v1 + the other varyings weighted by their number), for visibility_raster-inl.h, whose per-pixel
+// functor (kPixelsAlone) reads them from Fragments::quad_derivatives instead. Draws need
+// kDerivativeTestVaryings varyings.
 template <bool kPixelsAlone>
 struct VaryingsAndDerivatives {
   static constexpr bool kWritesDepth = false;
@@ -118,7 +119,9 @@ struct VaryingsAndDerivatives {
     out.r = a;
     out.g = kPixelsAlone ? in.quad_derivatives[0] : Ddx(a);
     out.b = kPixelsAlone ? in.quad_derivatives[3] : Ddy(b);
-    out.a = b;
+    VF others = hn::Zero(d);
+    for (int k = 2; k < kDerivativeTestVaryings; ++k) others = hn::MulAdd(in.Varying(k), hn::Set(d, static_cast<float>(k)), others);
+    out.a = hn::Add(b, others);
     out.nx = out.ny = out.nz = out.u = out.v = hn::Zero(d);
   }
 };

@@ -31,8 +31,11 @@ TileShadeFn LargeGroupedVaryingsShader();  // groups only large triangles' full 
 
 // Writes (ddx(varying 0), ddy(varying 0), ddx(varying 1), ddy(varying 1)) as RGBA.
 TileShadeFn DerivativesShader();
-// Write (varying 0, ddx(varying 0), ddy(varying 1), varying 1) as RGBA: quad shading
-// (RasterizeTile), and visibility first with each visible pixel shaded once (visibility_raster-inl.h).
+// Write (varying 0, ddx(varying 0), ddy(varying 1), varying 1 + sum of k * varying k for k >= 2) as
+// RGBA: quad shading (RasterizeTile), and visibility first with each visible pixel shaded once
+// (visibility_raster-inl.h). Their draws have kDerivativeTestVaryings varyings: every one a draw
+// may have, so the visibility pass reads the longest triangle records.
+constexpr int kDerivativeTestVaryings = kMaxVaryings;
 TileShadeFn QuadShadedDerivativesShader();
 TileShadeFn VisibleFirstDerivativesShader();
 // How many batches of unrelated pixels VisibleFirstDerivativesShader has shaded so far.

@@ -16,7 +16,7 @@ namespace knurl::test {
 namespace {
 
 FrameBuffer Render(const std::vector<ClipVertex>& vertices, TileShadeFn shader, int w, int h) {
-  TriangleListSource source(vertices, 4, 700);
+  TriangleListSource source(vertices, kDerivativeTestVaryings, 700);
   return RenderWith(source, shader, w, h);
 }
 
@@ -43,7 +43,7 @@ std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned
         const glm::dvec2 corner = glm::dvec2(k == 1 ? size : -size, k == 2 ? size : -size) * 0.5;
         v = ScreenVertex(centre.x + corner.x + jitter(rng), centre.y + corner.y + jitter(rng), w, h, z, clip_w(rng));
       }
-      v.varyings[0] = value(rng), v.varyings[1] = value(rng), v.varyings[2] = 0.0f, v.varyings[3] = 1.0f;
+      for (int k = 0; k < kDerivativeTestVaryings; ++k) v.varyings[k] = value(rng);
       vertices.push_back(v);
     }
   }
