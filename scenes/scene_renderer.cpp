@@ -98,8 +98,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
       draw->params.albedo_normal = Paired(object.material.albedo, object.material.normal);
     }
     const Texture* albedo = object.material.albedo.get();
-    if (albedo && draw->params.albedo_normal.level_count == 0 && albedo->format == TexelFormat::kRgba8 &&
-        albedo->color_space == ColorSpace::kLinear && draw->params.albedo.power_of_two_repeat &&
+    if (albedo && draw->params.albedo_normal.level_count == 0 && PackedTexture::CanPairVertically(*albedo) &&
         albedo->levels[0].width <= kMaxVerticalPairsSize && albedo->levels[0].height <= kMaxVerticalPairsSize) {
       draw->params.albedo_pairs = Packed(object.material.albedo, PackedTexture::Layout::kRgba8VerticalPairs);
     }

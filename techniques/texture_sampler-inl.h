@@ -367,7 +367,7 @@ HWY_INLINE Rgba SampleTrilinear(const TextureView& t, VF u, VF v, VF lod) {
 // texel pairs at its top-left texel and the one right of it, one 128-bit load (GatherTexelPairRow)
 // where the kRgba8 view takes two 64-bit gather elements per row. The pair's lower texel is the
 // footprint's bottom row only where that row is the top row + 1 wrapped, which the repeat wrap
-// of a power-of-two view guarantees (Footprint's AND; the caller checks power_of_two_repeat). A
+// of a power-of-two view guarantees (Footprint's AND; PackedTexture::CanPairVertically). A
 // lane whose +x texel wraps to column 0 takes both columns' pairs apart.
 HWY_INLINE FixedRgba SampleBilinearVerticalPairsFixed(const TextureView& t, VI level, VF u, VF v) {
   const DI di;

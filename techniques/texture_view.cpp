@@ -21,6 +21,12 @@ int WrapIndex(int i, int size, WrapMode wrap) {
   return 0;
 }
 
+bool PowerOfTwoRepeat(const Texture& texture) {
+  const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+  return texture.wrap == WrapMode::kRepeat && !texture.levels.empty() && power_of_two(texture.levels[0].width) &&
+         power_of_two(texture.levels[0].height);
+}
+
 }  // namespace
 
 size_t PackedTexture::LayOutLevels(const Texture& texture) {
@@ -30,9 +36,7 @@ size_t PackedTexture::LayOutLevels(const Texture& texture) {
   view_.level_count = static_cast<int>(texture.levels.size());
   view_.color_space = texture.color_space;
   view_.wrap = texture.wrap;
-  const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
-  view_.power_of_two_repeat = texture.wrap == WrapMode::kRepeat && power_of_two(texture.levels[0].width) &&
-                              power_of_two(texture.levels[0].height);
+  view_.power_of_two_repeat = PowerOfTwoRepeat(texture);
   size_t offset = 0;
   for (int k = 0; k < view_.level_count; ++k) {
     const TextureLevel& level = texture.levels[k];
@@ -61,9 +65,9 @@ void PackedTexture::Allocate(size_t words) {
 
 PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
   const size_t total = LayOutLevels(texture);
-  if (layout == Layout::kRgba8VerticalPairs &&
-      (texture.format != TexelFormat::kRgba8 || texture.color_space != ColorSpace::kLinear)) {
-    throw std::invalid_argument("texture '" + texture.name + "': vertical texel pairs need linear RGBA8");
+  if (layout == Layout::kRgba8VerticalPairs && !CanPairVertically(texture)) {
+    throw std::invalid_argument("texture '" + texture.name +
+                                "': vertical texel pairs need linear RGBA8 repeating on power-of-two sizes");
   }
   // 16 spare texels: a gather never reads past the end even for a garbage lane index (RG8 gathers
   // read 4 bytes at a texel's 2, so the last texel needs 2 bytes after it too).
@@ -111,6 +115,10 @@ PackedTexture::PackedTexture(const Texture& texture, Layout layout) {
   } else {
     view_.texels = storage_.get();
   }
+}
+
+bool PackedTexture::CanPairVertically(const Texture& texture) {
+  return texture.format == TexelFormat::kRgba8 && texture.color_space == ColorSpace::kLinear && PowerOfTwoRepeat(texture);
 }
 
 bool PackedTexture::CanPair(const Texture& first, const Texture& second) {

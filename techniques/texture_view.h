@@ -41,7 +41,7 @@ class PackedTexture {
     kRg8,              // R and G only, 2 bytes per texel (B and A of an RGBA8 texture are dropped)
     // Two words per texel: word 2i texel (x, y), word 2i + 1 the texel below it, (x, y + 1) wrapped,
     // so one 128-bit load at texel i's pair fetches its whole bilinear footprint (SampleTrilinearVerticalPairs;
-    // no other sampler reads this layout). Linear RGBA8 only (throws otherwise).
+    // no other sampler reads this layout). Only for CanPairVertically textures (throws otherwise).
     kRgba8VerticalPairs,
   };
   PackedTexture() = default;
@@ -52,6 +52,9 @@ class PackedTexture {
   // other sampler reads this layout). Throws if the two do not match.
   PackedTexture(const Texture& first, const Texture& second);
   static bool CanPair(const Texture& first, const Texture& second);
+  // Linear RGBA8 repeating on power-of-two sizes: only there is a footprint's bottom row always its
+  // top row + 1 wrapped, the texel a vertical pair holds below (the sampler wraps by AND).
+  static bool CanPairVertically(const Texture& texture);
   const TextureView& View() const { return view_; }
   bool Empty() const { return view_.level_count == 0; }
   // The size of the buffer the view points into: texels of every level plus the gather padding.

@@ -650,9 +650,16 @@ TEST_CASE("the vertical-pairs layout samples exactly as SampleTrilinear samples 
     for (size_t i = 0; i < p.uv.size(); ++i) differing += from_pairs[i] != expected[i];
     CHECK(differing == 0);
   });
-  CHECK_THROWS_WITH(PackedTexture(RandomTexture(73, WrapMode::kRepeat, ColorSpace::kSrgb),
-                                  PackedTexture::Layout::kRgba8VerticalPairs),
-                    Catch::Matchers::Contains("vertical texel pairs need linear RGBA8"));
+  // Only linear RGBA8 that repeats on power-of-two sizes: elsewhere the texel below is not always
+  // the footprint's bottom row.
+  CHECK(PackedTexture::CanPairVertically(texture));
+  for (const Texture& refused : {RandomTexture(73, WrapMode::kRepeat, ColorSpace::kSrgb),
+                                 RandomTexture(74, WrapMode::kClamp, ColorSpace::kLinear),
+                                 RandomTexture(75, WrapMode::kRepeat, ColorSpace::kLinear, 48, 32)}) {
+    CHECK_FALSE(PackedTexture::CanPairVertically(refused));
+    CHECK_THROWS_WITH(PackedTexture(refused, PackedTexture::Layout::kRgba8VerticalPairs),
+                      Catch::Matchers::Contains("vertical texel pairs need linear RGBA8"));
+  }
 }
 
 TEST_CASE("only linear RGBA8 textures of one size, level chain and wrap pair", "[sampler]") {
