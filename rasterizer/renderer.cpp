@@ -8,10 +8,10 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "rasterizer/clipper.h"
+#include "rasterizer/parallel_loop.h"
 #include "rasterizer/tile_clear.h"
 #include "rasterizer/thread_sanitizer.h"
 
@@ -179,12 +179,9 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       const size_t bin_first = step * wave_size;
       const size_t bin_items = binning ? wave_end(step) - bin_first : 0;
       const size_t items = bin_items + (shading ? static_cast<size_t>(tile_count) : 0);
-      ForkJoinEdges edges;
-      edges.Fork();
-      tbb::parallel_for(
+      ParallelForRanges(
           tbb::blocked_range<size_t>(0, items, 1),
           [&](const tbb::blocked_range<size_t>& range) {
-            edges.EnterBody();
             for (size_t item = range.begin(); item != range.end(); ++item) {
               if (item < bin_items) {
                 bin_chunk(step, bin_first + item);
@@ -192,10 +189,8 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                 shade_tile(step - 1, static_cast<int>(item - bin_items));
               }
             }
-            edges.LeaveBody();
           },
           tbb::simple_partitioner());
-      edges.Join();
       if (!binning) break;
       size_t binned_bytes = 0;
       for (size_t i = bin_first; i < wave_end(step); ++i) {

@@ -1,13 +1,13 @@
 #include "rasterizer/resolve.h"
 
 #include "rasterizer/frame_buffer.h"
+#include "rasterizer/parallel_loop.h"
 #include "rasterizer/tile_resolve.h"
 
 #include <array>
 #include <cmath>
 #include <cstring>
 
-#include <tbb/parallel_for.h>
 
 namespace knurl {
 namespace {
@@ -28,7 +28,7 @@ std::array<uint8_t, (1 << kSrgbTableBits) + 1> BuildSrgbTable() {
 
 template <class PerPixel>
 void ForEachPixel(const FrameBuffer& frame, PerPixel per_pixel) {
-  tbb::parallel_for(0, frame.TileCount(), [&](int tile) {
+  ParallelFor(0, frame.TileCount(), [&](int tile) {
     const int x0 = (tile % frame.TilesX()) * kTileSize;
     const int y0 = (tile / frame.TilesX()) * kTileSize;
     const int x1 = std::min(frame.Width(), x0 + kTileSize);
@@ -56,7 +56,7 @@ uint8_t LinearToSrgb8(float linear) {
 
 std::vector<uint8_t> ResolveRgba8(const FrameBuffer& frame, Encoding8 encoding) {
   std::vector<uint8_t> out(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-  tbb::parallel_for(0, frame.TileCount(), [&](int tile) {
+  ParallelFor(0, frame.TileCount(), [&](int tile) {
     const TileRect rect = frame.TileRectOf(tile);
     ResolveTileRgba8(frame.TileColor(tile), rect, frame.Width(), encoding, out.data());
   });

@@ -9,6 +9,8 @@
 #if defined(__SANITIZE_THREAD__)
 extern "C" void __tsan_acquire(void* address);
 extern "C" void __tsan_release(void* address);
+extern "C" void AnnotateIgnoreReadsBegin(const char* file, int line);
+extern "C" void AnnotateIgnoreReadsEnd(const char* file, int line);
 #endif
 
 namespace knurl {
@@ -24,13 +26,27 @@ class ForkJoinEdges {
   // After parallel_for returned, on the calling thread.
   void Join() { Acquire(&join_); }
 
+  // Around a body's reads of what TBB wrote after Fork() (its copy of the body, the subrange it
+  // hands over), which must come before EnterBody(): TBB orders them, invisibly, so they alone
+  // are not checked.
+  static void BeginTbbReads() { IgnoreReads(true); }
+  static void EndTbbReads() { IgnoreReads(false); }
+
  private:
 #if defined(__SANITIZE_THREAD__)
   static void Release(char* token) { __tsan_release(token); }
   static void Acquire(char* token) { __tsan_acquire(token); }
+  static void IgnoreReads(bool begin) {
+    if (begin) {
+      AnnotateIgnoreReadsBegin(__FILE__, __LINE__);
+    } else {
+      AnnotateIgnoreReadsEnd(__FILE__, __LINE__);
+    }
+  }
 #else
   static void Release(char*) {}
   static void Acquire(char*) {}
+  static void IgnoreReads(bool) {}
 #endif
   char fork_ = 0, join_ = 0;
 };

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/parallel_for.h>
+#include "rasterizer/parallel_loop.h"
 
 namespace knurl {
 
@@ -49,15 +49,14 @@ IndexedMeshSource::IndexedMeshSource(std::span<const glm::vec3> positions,
 
 void IndexedMeshSource::Prepare() {
   clip_vertices_.resize(positions_.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, positions_.size(), 4096),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t i = range.begin(); i != range.end(); ++i) {
-                        ClipVertex& v = clip_vertices_[i];
-                        v.clip = mvp_ * glm::vec4(positions_[i], 1.0f);
-                        const float* src = varyings_.data() + i * varying_count_;
-                        std::copy(src, src + varying_count_, v.varyings.begin());
-                      }
-                    });
+  ParallelForRanges(tbb::blocked_range<size_t>(0, positions_.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      ClipVertex& v = clip_vertices_[i];
+      v.clip = mvp_ * glm::vec4(positions_[i], 1.0f);
+      const float* src = varyings_.data() + i * varying_count_;
+      std::copy(src, src + varying_count_, v.varyings.begin());
+    }
+  });
 }
 
 size_t IndexedMeshSource::ChunkCount() const {

@@ -1,13 +1,12 @@
 #include "scenes/cube_normal_bake.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "rasterizer/parallel_loop.h"
 #include "scenes/bench_spec.h"
 
 namespace knurl {
@@ -45,7 +44,7 @@ std::array<TextureLevel, kCubeFaceCount> BakeSphereNormalCube(int face_size, dou
     faces[f].width = faces[f].height = face_size;
     faces[f].texels.resize(static_cast<size_t>(face_size) * face_size);
   }
-  tbb::parallel_for(0, kCubeFaceCount * face_size, [&](int row) {
+  ParallelFor(0, kCubeFaceCount * face_size, [&](int row) {
     const int f = row / face_size, y = row % face_size;
     for (int x = 0; x < face_size; ++x) {
       const float s = (x + 0.5f) / face_size, t = (y + 0.5f) / face_size;

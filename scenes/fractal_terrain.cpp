@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/parallel_for.h>
+#include "rasterizer/parallel_loop.h"
 
 namespace knurl {
 namespace {
@@ -93,7 +93,7 @@ std::vector<double> RidgedMultifractal(const FractalTerrainParams& p) {
   for (int i = 0; i < p.octaves; ++i) weights[i] = std::exp2(-i * p.h);
   std::vector<double> heights(static_cast<size_t>(p.size) * p.size);
   // Rows are independent: in parallel, each written by one task, so the result is the same.
-  tbb::parallel_for(0, p.size, [&](int y) {
+  ParallelFor(0, p.size, [&](int y) {
     for (int x = 0; x < p.size; ++x) {
       const double u = (x + 0.5) / p.size, v = (y + 0.5) / p.size;  // texel centres
       double signal = p.offset - std::abs(octaves[0](u, v));
@@ -127,7 +127,7 @@ TextureLevel TerrainAlbedo(const std::vector<double>& heights, int size, double 
     return heights[static_cast<size_t>((y + size) % size) * size + (x + size) % size];
   };
   TextureLevel albedo{size, size, std::vector<uint32_t>(static_cast<size_t>(size) * size)};
-  tbb::parallel_for(0, size, [&](int y) {
+  ParallelFor(0, size, [&](int y) {
     for (int x = 0; x < size; ++x) {
       const double h = at(x, y);
       // Rise per unit run: the central-difference gradient scaled by the height of white in texels.

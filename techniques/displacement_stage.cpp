@@ -6,8 +6,7 @@
 #include <string>
 #include <unordered_map>
 
-#include <tbb/parallel_for.h>
-
+#include "rasterizer/parallel_loop.h"
 #include "techniques/height_points.h"
 #include "techniques/micro_vertex_displacement.h"
 #include "techniques/patch_interpolation.h"
@@ -167,7 +166,7 @@ void DisplacedSurfaceSource::Prepare() {
   plans_.resize(PatchCount());
   // Plans are independent of each other: planned in parallel (serial, planning was 2 % of
   // bench-sphere D's frame at 2 threads, all of it on one thread), counted after.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, plans_.size(), kPatchesPlannedPerTask),
+  ParallelForRanges(tbb::blocked_range<size_t>(0, plans_.size(), kPatchesPlannedPerTask),
                     [&](const tbb::blocked_range<size_t>& range) {
                       for (size_t patch = range.begin(); patch != range.end(); ++patch) {
                         plans_[patch] = patch < triangle_patches ? PlanTriangle(patch)
