@@ -31,9 +31,8 @@ void ParallelForRanges(const Range& range, const Body& body, const Partitioner&.
   edges.Join();
 }
 
-// body(index) for every index in [begin, end). Through the range form: TBB copies a range body
-// into its tasks, and the reads of that copy before EnterBody() are TBB's (tools/tsan.supp), where
-// the index form would read the caller's closure itself before any edge could order it.
+// body(index) for every index in [begin, end), in the subranges of ParallelForRanges (TBB's own
+// index form would add its wrapper's reads before the body's edges; this one is the tested path).
 template <class Index, class Body>
 void ParallelFor(Index begin, Index end, const Body& body) {
   ParallelForRanges(tbb::blocked_range<Index>(begin, end), [&](const tbb::blocked_range<Index>& range) {
