@@ -1,7 +1,5 @@
 #include "reference/reference_renderer.h"
 
-#include <tbb/parallel_for.h>
-
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "rasterizer/parallel_loop.h"
 #include "rasterizer/raster_limits.h"
 #include "rasterizer/resolve.h"
 #include "reference/base_surfaces.h"
@@ -284,7 +283,7 @@ ReferenceImage RenderReference(const Scene& scene, const ReferenceSettings& sett
   const int n = settings.samples;
   std::mutex progress_mutex;
   int rows_done = 0;
-  tbb::parallel_for(0, image.height, [&](int y) {
+  ParallelFor(0, image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       const size_t pixel = static_cast<size_t>(y) * image.width + x;
       glm::vec4 out = scene.clear_color;
