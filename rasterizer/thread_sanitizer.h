@@ -29,26 +29,26 @@ class ForkJoinEdges {
   // Around a body's reads of what TBB wrote after Fork() (its copy of the body, the subrange it
   // hands over), which must come before EnterBody(): TBB orders them, invisibly, so they alone
   // are not checked.
-  static void BeginTbbReads() { IgnoreReads(true); }
-  static void EndTbbReads() { IgnoreReads(false); }
+  static void BeginTbbReads();
+  static void EndTbbReads();
 
  private:
 #if defined(__SANITIZE_THREAD__)
   static void Release(char* token) { __tsan_release(token); }
   static void Acquire(char* token) { __tsan_acquire(token); }
-  static void IgnoreReads(bool begin) {
-    if (begin) {
-      AnnotateIgnoreReadsBegin(__FILE__, __LINE__);
-    } else {
-      AnnotateIgnoreReadsEnd(__FILE__, __LINE__);
-    }
-  }
 #else
   static void Release(char*) {}
   static void Acquire(char*) {}
-  static void IgnoreReads(bool) {}
 #endif
   char fork_ = 0, join_ = 0;
 };
+
+#if defined(__SANITIZE_THREAD__)
+inline void ForkJoinEdges::BeginTbbReads() { AnnotateIgnoreReadsBegin(__FILE__, __LINE__); }
+inline void ForkJoinEdges::EndTbbReads() { AnnotateIgnoreReadsEnd(__FILE__, __LINE__); }
+#else
+inline void ForkJoinEdges::BeginTbbReads() {}
+inline void ForkJoinEdges::EndTbbReads() {}
+#endif
 
 }  // namespace knurl
