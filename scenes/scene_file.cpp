@@ -565,7 +565,10 @@ DisplacementSettings ReadDisplacement(const Node& node) {
     d.uniform_level = level->Integer(1, 64);
   }
   ReadIf(node, "max_level", d.max_level, [](const Node& n) { return n.Integer(1, 64); });
-  ReadIf(node, "height_lod", d.height_lod, [](const Node& n) { return n.Number(0.0f, 16.0f); });
+  // A fixed mip, or "micro-edge": each point prefiltered to its micro-edge (DisplacementSettings).
+  ReadIf(node, "height_lod", d.height_lod, [](const Node& n) {
+    return n.json().is_string() ? n.Choice<float>("a height mip", {{"micro-edge", -1.0f}}) : n.Number(0.0f, 16.0f);
+  });
   ReadIf(node, "normals", d.normals, [](const Node& n) {
     return n.Choice<DisplacementNormals>("a displacement normal source",
                                          {{"normal-map", DisplacementNormals::kNormalMap},

@@ -27,6 +27,13 @@ namespace {
 // of 1024^2 level 0, 128 MB of 4096^2); larger ones are sampled from the plain layout only.
 constexpr int kMaxVerticalPairsSize = 4096;
 
+// The height mip a displacement draw samples: the object's, but adaptive dicing asked for by
+// --dice-rate (also of the bench scenes, whose own mip is bench-spec's for uniform D) takes the
+// stage's default, the height field itself.
+float HeightLodOf(const SceneObject& object, const RenderSettings& settings) {
+  return settings.dice_rate ? DisplacementSettings{}.height_lod : object.displacement.height_lod;
+}
+
 Texture SolidTexture(uint32_t texel, const char* name) {
   TextureLevel level{1, 1, {texel}};
   return MakeMipmappedTexture(level, 4, ColorSpace::kLinear, WrapMode::kRepeat, name);
@@ -114,7 +121,7 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     draw->command.shade = draw->technique == Technique::kDisplacement
                               ? DisplacementShader(object.displacement.normals)
                               : SurfaceShader(draw->technique, draw->params.write_depth);
-    if (draw->technique == Technique::kDisplacement && object.displacement.height_lod >= 0.0f && !settings.dice_rate) {
+    if (draw->technique == Technique::kDisplacement && HeightLodOf(object, settings) >= 0.0f) {
       draw->height_slope = HeightSlopeBound(*object.material.height);  // once: O(texels)
     }
     draw->command.params = &draw->params;
@@ -161,7 +168,7 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     if (settings_.dice_rate) {
       displacement.uniform = false;
       displacement.dice_rate = *settings_.dice_rate * dice_scale;
-      displacement.height_lod = -1.0f;
+      displacement.height_lod = HeightLodOf(object, settings_);
     }
     displacement.convention = draw.params.height_convention;
     displacement.max_micro_triangles = settings_.max_micro_triangles;

@@ -194,7 +194,7 @@ void DisplacedSurfaceSource::Prepare() {
 DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t patch) const {
   const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1], triangles_[3 * patch + 2]};
   const std::array<int, 3> outer = {EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[0])};
-  const int inner = std::max({outer[0], outer[1], outer[2]});
+  const int inner = InnerLevel(c, outer);
   PatchPlan plan{{static_cast<uint8_t>(outer[0]), static_cast<uint8_t>(outer[1]), static_cast<uint8_t>(outer[2])},
                  static_cast<uint8_t>(inner), Cull::kKept};
   if (CulledByFrustum(c)) {
@@ -218,16 +218,40 @@ size_t DisplacedSurfaceSource::ChunkCount() const {
   return (PatchCount() + patches_per_chunk_ - 1) / patches_per_chunk_;
 }
 
+bool DisplacedSurfaceSource::PixelPosition(uint32_t index, glm::vec2& pixels) const {
+  const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[index], 1.0f);
+  if (!(clip.w > 1e-4f)) return false;  // at or behind the eye plane
+  pixels = glm::vec2(clip) / clip.w * 0.5f * viewport_;
+  return std::isfinite(pixels.x) && std::isfinite(pixels.y);
+}
+
 int DisplacedSurfaceSource::EdgeLevel(uint32_t a, uint32_t b) const {
   if (settings_.uniform) return settings_.uniform_level;
   // Depends on the edge's endpoints alone (order-free), so both neighbours pick the same level.
-  const glm::vec4 ca = view_projection_ * glm::vec4(vertices_.positions[a], 1.0f);
-  const glm::vec4 cb = view_projection_ * glm::vec4(vertices_.positions[b], 1.0f);
-  if (ca.w <= 1e-4f || cb.w <= 1e-4f) return settings_.max_level;  // crosses the eye plane: finest
-  const glm::vec2 sa = glm::vec2(ca) / ca.w * 0.5f * viewport_, sb = glm::vec2(cb) / cb.w * 0.5f * viewport_;
+  glm::vec2 sa, sb;
+  if (!PixelPosition(a, sa) || !PixelPosition(b, sb)) return settings_.max_level;  // crosses the eye plane: finest
   const float pixels = glm::length(sa - sb);
   if (!std::isfinite(pixels)) return settings_.max_level;
   return std::clamp(static_cast<int>(std::ceil(pixels / settings_.dice_rate)), 1, settings_.max_level);
+}
+
+int DisplacedSurfaceSource::InnerLevel(const uint32_t (&corners)[3], const std::array<int, 3>& outer) const {
+  const int longest_edge = std::max({outer[0], outer[1], outer[2]});
+  if (settings_.uniform) return longest_edge;
+  // GL's pattern at inner level n has 1.5 n^2 triangles: n = sqrt(4 A / 3) / rate makes them
+  // average rate^2 / 2 px^2 over the patch's projected area A, a rate x rate pixel square per two.
+  // The longest edge's level instead (what neighbours need only on the edges) packs a patch with
+  // 14 px legs, 20 segments on its diagonal, three times as densely: bench-sphere at 1 px diced
+  // 4.6 million micro-triangles for 0.26 million covered pixels.
+  glm::vec2 p[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!PixelPosition(corners[i], p[i])) return longest_edge;
+  }
+  const glm::vec2 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const float area = 0.5f * std::fabs(e1.x * e2.y - e1.y * e2.x);
+  const float level = std::ceil(std::sqrt(area * (4.0f / 3.0f)) / settings_.dice_rate);
+  if (!(level < static_cast<float>(longest_edge))) return longest_edge;
+  return std::max(1, static_cast<int>(level));
 }
 
 bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) const {

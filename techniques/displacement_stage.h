@@ -1,7 +1,8 @@
 // Displacement stage: a geometry stage before the rasterizer. Each input triangle (or quad) patch
 // is tessellated — uniformly at a fixed level (bench-spec's D) or adaptively, each edge's level
-// from its own projected length over the dicing rate (Reyes dicing) — and every micro-vertex is
-// displaced along the interpolated normal by height * scale + bias before visibility is resolved.
+// from its own projected length over the dicing rate (Reyes dicing), the interior's from the
+// patch's projected area — and every micro-vertex is displaced along the interpolated normal by
+// height * scale + bias before visibility is resolved.
 // Shared edges are diced identically and their vertices computed in a canonical order, so the
 // displaced mesh is crack-free bit for bit. Patches are diced chunk by chunk, straight into the
 // binner: memory stays bounded however fine the dicing. Before any dicing, Prepare() plans every
@@ -34,7 +35,11 @@ constexpr size_t kDefaultMaxMicroTriangles = size_t{1} << 26;
 struct DisplacementSettings {
   bool uniform = false;       // true: every patch at uniform_level (bench-spec D)
   int uniform_level = 16;
-  float height_lod = -1.0f;   // mip level of the height fetch; < 0: from the micro-edge length
+  // Mip level of the height fetch. 0: the height field itself, the surface `knurl reference`
+  // ray-marches (bench-sphere at 1 px: 31.4 dB against it; 29.0 dB prefiltered per micro-edge).
+  // < 0: prefiltered, each point from the mip whose texel is one micro-edge long (smoother, less
+  // geometric aliasing when minified, but brick edges become ramps).
+  float height_lod = 0.0f;
   float dice_rate = 1.0f;     // adaptive: target micro-triangle edge, pixels
   int max_level = 64;         // cap per edge: at most ~6k micro-triangles per patch
   float scale = 0.08f;        // world units per unit of height
@@ -101,7 +106,10 @@ class DisplacedSurfaceSource final : public GeometrySource {
   void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
+  bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
+  // Adaptive: from the patch's projected area, at most the longest edge's level.
+  int InnerLevel(const uint32_t (&corners)[3], const std::array<int, 3>& outer) const;
   HeightMap Map() const { return {height_, settings_.convention}; }
   // A patch's micro-vertices between interpolation and displacement: where each is, its LOD group
   // (the group's LOD in group_lod: for a triangle patch its corners, edge 0, 1, 2 and interior

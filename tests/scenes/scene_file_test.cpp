@@ -90,7 +90,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
                                                        {"axis": [1, 0, 0], "degrees": 90}], "scale": 2},
        "material": "stones", "displacement": {"uniform_level": 8, "max_level": 32, "height_lod": 1, "normals": "surface"}},
       {"name": "tri", "mesh": "assets/tri.obj", "technique": "texture",
-       "material": {"albedo": "assets/grey.png", "height": "assets/grey.png"}, "displacement": {"dice_rate": 2}}
+       "material": {"albedo": "assets/grey.png", "height": "assets/grey.png"}, "displacement": {"dice_rate": 2, "height_lod": "micro-edge"}}
     ],
     "animation": {"turntable": {"frame_count": 48, "axis": [0, 0, 3]}}
   })");
@@ -164,6 +164,7 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
   CHECK_FALSE(tri.material.normal);
   CHECK_FALSE(tri.displacement.uniform);
   CHECK(tri.displacement.dice_rate == 2.0f);
+  CHECK(tri.displacement.height_lod < 0.0f);  // prefiltered per micro-edge
   CHECK(tri.displacement.normals == DisplacementNormals::kNormalMap);  // the default
   CHECK(tri.material.params.height_bias == -0.04f);  // default: half the default scale, downwards
 }
@@ -263,6 +264,13 @@ TEST_CASE("scene file errors name the file, the key and what was expected", "[sc
                             R"(, "objects": [{"shape": "quad", "displacement": {"normals": "bumpy"}}]})");
     CHECK_THAT(e, Contains("normals.json") && Contains("objects[0].displacement.normals") &&
                       Contains("normal-map") && Contains("surface"));
+  }
+  SECTION("unknown height mip") {
+    const std::string e = ErrorOf(
+        "lod.json", std::string("{") + kCamera +
+                        R"(, "objects": [{"shape": "quad", "displacement": {"height_lod": "auto"}}]})");
+    CHECK_THAT(e, Contains("lod.json") && Contains("objects[0].displacement.height_lod: expected a height mip") &&
+                      Contains("micro-edge") && Contains("got \"auto\""));
   }
   SECTION("out of range") {
     const std::string e = ErrorOf(

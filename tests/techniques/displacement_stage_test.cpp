@@ -233,6 +233,37 @@ TEST_CASE("micro-triangle count follows the dicing rate and binned memory stays 
   CHECK(finest.stats.peak_binned_bytes < 4 * coarse.stats.peak_binned_bytes + (size_t{32} << 20));
 }
 
+TEST_CASE("adaptive micro-triangles average half a dicing-rate square of the projected area", "[displacement]") {
+  // A quad of two triangle patches seen nearly head-on, ~235 px across. Each patch's interior level
+  // follows its projected area, its edges their lengths: the micro-triangles then cover about
+  // rate^2 / 2 px^2 each (the stitched outer rings only a little less). Interior levels from the
+  // longest edge instead, the diagonal, would dice about three times as many.
+  const Mesh quad = MakeQuad(2.0f);
+  const SurfaceVertices vertices = BuildSurfaceVertices(quad, glm::mat4(1.0f));
+  const glm::mat4 camera = Camera(3.0f);
+  float area = 0.0f;
+  for (size_t t = 0; t + 2 < quad.indices.size(); t += 3) {
+    glm::vec2 p[3];
+    for (int i = 0; i < 3; ++i) {
+      const glm::vec4 c = camera * glm::vec4(quad.positions[quad.indices[t + i]], 1.0f);
+      p[i] = glm::vec2(c) / c.w * 0.5f * static_cast<float>(kSize);
+    }
+    area += 0.5f * std::fabs((p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x));
+  }
+  const Texture flat = SolidHeight(0);
+  for (const float rate : {5.0f, 8.0f, 16.0f}) {
+    DisplacementSettings settings;
+    settings.dice_rate = rate;
+    DisplacedSurfaceSource source(vertices, quad.indices, {}, flat, settings, camera, kSize, kSize);
+    source.Prepare();
+    const double per_triangle = area / static_cast<double>(source.MicroTriangleCount());
+    INFO("rate " << rate << " px: " << source.MicroTriangleCount() << " micro-triangles over " << area
+                 << " px^2, " << per_triangle << " px^2 each");
+    CHECK(per_triangle > 0.75 * rate * rate / 2);
+    CHECK(per_triangle < 1.1 * rate * rate / 2);
+  }
+}
+
 TEST_CASE("PatternTriangleCount equals the triangles TessellateTriangle makes", "[displacement]") {
   PatchTessellation t;
   for (int inner = 1; inner <= 64; inner += 3) {
@@ -276,43 +307,48 @@ TEST_CASE("a shared edge diced from its two triangles gives bit-identical displa
     return t;
   };
   int cases = 0;
-  for (const float target_level : {1.0f, 2.0f, 5.0f, 16.0f, 37.0f, 64.0f}) {
-    for (const DisplacementNormals normals : {DisplacementNormals::kNormalMap, DisplacementNormals::kSurface}) {
-      for (int k1 = 0; k1 < 3; ++k1) {
-        for (int k2 = 0; k2 < 3; ++k2) {
-          const auto t1 = rotate({a, b, c}, k1), t2 = rotate({b, a, d}, k2);
-          const std::vector<uint32_t> indices = {t1[0], t1[1], t1[2], t2[0], t2[1], t2[2]};
-          DisplacementSettings settings;
-          settings.scale = 0.08f;
-          settings.bias = -0.01f;
-          settings.normals = normals;
-          settings.dice_rate = std::max(0.25f, edge_pixels / (target_level - 0.5f));  // level = target
-          const int level = std::clamp(static_cast<int>(std::ceil(edge_pixels / settings.dice_rate)), 1, 64);
-          DisplacedSurfaceSource source(vertices, indices, {}, bricks, settings, camera, kSize, kSize);
-          source.Prepare();
-          std::vector<ClipVertex> first, second;
-          std::vector<uint32_t> tris;
-          source.DicePatch(0, first, tris);
-          source.DicePatch(1, second, tris);
-          // Exact matches over clip position and every varying (displaced position, normal, ...).
-          auto same = [](const ClipVertex& x, const ClipVertex& y) {
-            return std::memcmp(&x.clip, &y.clip, sizeof x.clip) == 0 &&
-                   std::memcmp(x.varyings.data(), y.varyings.data(), sizeof(float) * kSurfaceVaryingCount) == 0;
-          };
-          int matches = 0;
-          for (const ClipVertex& x : first) {
-            for (const ClipVertex& y : second) matches += same(x, y);
+  // Height mips: the field itself, and prefiltered per micro-edge (each edge's points on its own mip).
+  for (const float height_lod : {0.0f, -1.0f}) {
+    for (const float target_level : {1.0f, 2.0f, 5.0f, 16.0f, 37.0f, 64.0f}) {
+      for (const DisplacementNormals normals : {DisplacementNormals::kNormalMap, DisplacementNormals::kSurface}) {
+        for (int k1 = 0; k1 < 3; ++k1) {
+          for (int k2 = 0; k2 < 3; ++k2) {
+            const auto t1 = rotate({a, b, c}, k1), t2 = rotate({b, a, d}, k2);
+            const std::vector<uint32_t> indices = {t1[0], t1[1], t1[2], t2[0], t2[1], t2[2]};
+            DisplacementSettings settings;
+            settings.scale = 0.08f;
+            settings.bias = -0.01f;
+            settings.normals = normals;
+            settings.height_lod = height_lod;
+            settings.dice_rate = std::max(0.25f, edge_pixels / (target_level - 0.5f));  // level = target
+            const int level = std::clamp(static_cast<int>(std::ceil(edge_pixels / settings.dice_rate)), 1, 64);
+            DisplacedSurfaceSource source(vertices, indices, {}, bricks, settings, camera, kSize, kSize);
+            source.Prepare();
+            std::vector<ClipVertex> first, second;
+            std::vector<uint32_t> tris;
+            source.DicePatch(0, first, tris);
+            source.DicePatch(1, second, tris);
+            // Exact matches over clip position and every varying (displaced position, normal, ...).
+            auto same = [](const ClipVertex& x, const ClipVertex& y) {
+              return std::memcmp(&x.clip, &y.clip, sizeof x.clip) == 0 &&
+                     std::memcmp(x.varyings.data(), y.varyings.data(), sizeof(float) * kSurfaceVaryingCount) == 0;
+            };
+            int matches = 0;
+            for (const ClipVertex& x : first) {
+              for (const ClipVertex& y : second) matches += same(x, y);
+            }
+            INFO("level " << level << ", shared edge at " << (3 - k1) % 3 << " / " << (3 - k2) % 3
+                          << (normals == DisplacementNormals::kSurface ? ", surface normals" : "")
+                          << (height_lod < 0.0f ? ", heights per micro-edge" : ""));
+            CHECK(level == static_cast<int>(target_level));
+            CHECK(matches == level + 1);  // the edge's level + 1 points, corners included, and no others
+            ++cases;
           }
-          INFO("level " << level << ", shared edge at " << (3 - k1) % 3 << " / " << (3 - k2) % 3
-                        << (normals == DisplacementNormals::kSurface ? ", surface normals" : ""));
-          CHECK(level == static_cast<int>(target_level));
-          CHECK(matches == level + 1);  // the edge's level + 1 points, corners included, and no others
-          ++cases;
         }
       }
     }
   }
-  CHECK(cases == 6 * 2 * 9);
+  CHECK(cases == 2 * 6 * 2 * 9);
 }
 
 TEST_CASE("a quad patch's micro-triangles come nearest row first, the same triangles either way",
