@@ -90,7 +90,8 @@ TEST_CASE("every key of a scene file arrives in the Scene", "[scene_file]") {
                                                        {"axis": [1, 0, 0], "degrees": 90}], "scale": 2},
        "material": "stones", "displacement": {"uniform_level": 8, "max_level": 32, "height_lod": 1, "normals": "surface"}},
       {"name": "tri", "mesh": "assets/tri.obj", "technique": "texture",
-       "material": {"albedo": "assets/grey.png", "height": "assets/grey.png"}, "displacement": {"dice_rate": 2, "height_lod": "micro-edge"}}
+       "material": {"albedo": "assets/grey.png", "height": "assets/grey.png"},
+       "displacement": {"dice_rate": 2, "height_lod": "micro-edge"}}
     ],
     "animation": {"turntable": {"frame_count": 48, "axis": [0, 0, 3]}}
   })");
