@@ -548,30 +548,27 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, grad_u_, grad_v_};
-  // Height mip: the bench's fixed level, or the level whose texel matches the micro-edge. Every
-  // shared point must be displaced the same from both sides, so the level comes from what the
-  // neighbours share: an edge's own uv length and level for its points, level 0 for corners, the
-  // patch's longest micro-edge for interior points.
+  // Each LOD group's micro-edge mip, the level whose texel matches its micro-edge. Every shared
+  // point must be displaced (and for surface normals differentiated) the same from both sides, so
+  // it comes from what the neighbours share: an edge's own uv length and level for its points,
+  // level 0 for corners, the patch's longest micro-edge for interior points. Heights are sampled
+  // on the fixed mip, or prefiltered on these.
   const bool fixed_lod = settings_.height_lod >= 0.0f;
   const glm::vec2 uvs[3] = {UvOf(c[0]), UvOf(c[1]), UvOf(c[2])};
-  float edge_lod[3];
-  float interior_lod = settings_.height_lod;
-  if (!fixed_lod) {
-    float longest = 0.0f;
-    for (int e = 0; e < 3; ++e) {
-      const float uv_step = glm::length(uvs[e] - uvs[(e + 1) % 3]) / outer[e];
-      edge_lod[e] = MicroEdgeLod(uv_step);
-      longest = std::max(longest, glm::length(uvs[e] - uvs[(e + 1) % 3]));
-    }
-    interior_lod = MicroEdgeLod(longest / inner);
-  } else {
-    edge_lod[0] = edge_lod[1] = edge_lod[2] = settings_.height_lod;
+  float edge_lod[3], longest = 0.0f;
+  for (int e = 0; e < 3; ++e) {
+    const float uv_step = glm::length(uvs[e] - uvs[(e + 1) % 3]) / outer[e];
+    edge_lod[e] = MicroEdgeLod(uv_step);
+    longest = std::max(longest, glm::length(uvs[e] - uvs[(e + 1) % 3]));
   }
   const size_t count = pattern.points.size();
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
-  heights.group_lod = {fixed_lod ? settings_.height_lod : 0.0f, edge_lod[0], edge_lod[1], edge_lod[2], interior_lod};
+  const float corner_lod = fixed_lod ? settings_.height_lod : 0.0f;  // a corner's patches share nothing else
+  heights.group_step_lod = {corner_lod, edge_lod[0], edge_lod[1], edge_lod[2], MicroEdgeLod(longest / inner)};
+  heights.group_lod = heights.group_step_lod;
+  if (fixed_lod) heights.group_lod.fill(settings_.height_lod);
   for (size_t i = 0; i < count; ++i) {
     const PatchPoint& p = pattern.points[i];
     ClipVertex& v = vertices[i];
@@ -631,15 +628,17 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
   const uint8_t* groups = heights.group.data();
   float* sh = heights.height.data();
   // For surface normals each point's height gradient comes from central differences one texel of
-  // its mip apart: those four neighbours are sampled with the points, in the same batches, as
-  // sets of `count` after them (+u, -u, +v, -v).
+  // its group's micro-edge mip apart, about one micro-edge (one texel of level 0 would give the
+  // normals the texel-scale noise the micro-triangles do not resolve: bench-sphere at 1 px
+  // 29.7 dB against the exact image, against 30.4): those four neighbours are sampled with the
+  // points, in the same batches, as sets of `count` after them (+u, -u, +v, -v).
   const size_t sets = surface_normals ? 5 : 1;
   if (surface_normals) {
     heights.sample_u.resize(sets * count), heights.sample_v.resize(sets * count);
     heights.sample_h.resize(sets * count), heights.sample_group.resize(sets * count);
     const int last = static_cast<int>(height_.levels.size()) - 1;
-    for (size_t g = 0; g < heights.group_lod.size(); ++g) {
-      const float lod = heights.group_lod[g];
+    for (size_t g = 0; g < heights.group_step_lod.size(); ++g) {
+      const float lod = heights.group_step_lod[g];
       const int level = std::clamp(static_cast<int>(std::isfinite(lod) ? lod : 0.0f), 0, last);
       heights.group_texel[g] = {1.0f / height_.levels[level].width, 1.0f / height_.levels[level].height};
     }
@@ -708,6 +707,7 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
   heights.group_lod.fill(lod);  // one LOD for every point
+  heights.group_step_lod.fill(lod);
   for (size_t i = 0; i < count; ++i) {
     const float u = pattern.points[i].barycentric.x, v = pattern.points[i].barycentric.y;
     // bench-spec TES: mix(mix(a0, a1, u), mix(a3, a2, u), v).

@@ -119,10 +119,11 @@ class DisplacedSurfaceSource final : public GeometrySource {
     std::vector<float> u, v, height;
     std::vector<uint8_t> group;
     std::array<float, 5> group_lod;
+    std::array<float, 5> group_step_lod;  // whose texel the surface normals' differences span
     std::vector<glm::vec3> grad_u, grad_v;
     std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
     // SampleHeights': the points sampled (with surface normals, their neighbours after them), one
-    // texel of each group's mip in uv (the neighbours' distance), the height's slopes along u, v.
+    // texel of each group's step mip in uv (the neighbours' distance), the height's slopes along u, v.
     std::vector<float> sample_u, sample_v, sample_h, slope_u, slope_v;
     std::vector<uint8_t> sample_group;
     std::array<glm::vec2, 5> group_texel;

@@ -3,6 +3,7 @@
 // and displacement against relief mapping of the same height field seen head-on. Frames through
 // SceneRenderer, compared where both are covered (max and mean abs linear channel difference).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -24,6 +25,23 @@ TextureLevel GentleField() {
       const double h = 0.5 + 0.25 * std::sin(2 * std::numbers::pi * 2 * x / 64.0) +
                        0.2 * std::cos(2 * std::numbers::pi * 3 * y / 64.0);
       level.texels[y * 64 + x] = PackRgba8(static_cast<uint32_t>(std::lround(h * 255)), 0, 0, 255);
+    }
+  }
+  return level;
+}
+
+// GentleField's bumps at `size`^2 texels, plus, with `noise`, a texel-scale ripple of +-noise/255
+// (a fixed hash per texel) that micro-triangles of several texels cannot resolve.
+TextureLevel RippledField(int size, int noise) {
+  TextureLevel level{size, size, std::vector<uint32_t>(static_cast<size_t>(size) * size)};
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const double h = 0.5 + 0.25 * std::sin(2 * std::numbers::pi * 2 * x / size) +
+                       0.2 * std::cos(2 * std::numbers::pi * 3 * y / size);
+      const uint32_t hash = (static_cast<uint32_t>(x) * 73856093u) ^ (static_cast<uint32_t>(y) * 19349663u);
+      const long ripple = noise == 0 ? 0 : static_cast<long>(hash % (2 * noise + 1)) - noise;
+      level.texels[static_cast<size_t>(y) * size + x] =
+          PackRgba8(static_cast<uint32_t>(std::clamp(std::lround(h * 255) + ripple, 0L, 255L)), 0, 0, 255);
     }
   }
   return level;
@@ -92,6 +110,22 @@ TEST_CASE("surface normals and the normal map of the same gentle height field sh
   const auto mapped =
       RenderScene(scene, Displacement(DisplacementNormals::kNormalMap, scene), kWidth, kHeight);
   Compare("surface-vs-normal-map", *surface, *mapped, 0.015f, 0.002f);  // measured 0.0070, 0.00088
+}
+
+TEST_CASE("surface normals take the height's slope over a micro-edge, not over a texel",
+          "[displacement][normals]") {
+  // 512^2 texels seen at about 3 per pixel, diced at 4 px: each micro-edge spans ~12 texels. The
+  // ripple's slope over one texel (+-8/255 per texel) would tilt the normals by up to ~0.3; over the
+  // micro-edge it nearly vanishes, and the shading stays that of the field without the ripple.
+  Scene rippled = HeadOnQuad(RippledField(512, 8)), smooth = HeadOnQuad(RippledField(512, 0));
+  RenderSettings settings = Displacement(DisplacementNormals::kSurface, rippled);
+  Displacement(DisplacementNormals::kSurface, smooth);
+  settings.dice_rate = 4.0f;
+  const auto with_ripple = RenderScene(rippled, settings, kWidth, kHeight);
+  const auto without = RenderScene(smooth, settings, kWidth, kHeight);
+  // Measured 0.19 (the patches' corners, which share no micro-edge, keep one-texel differences) and
+  // 0.0054; with one-texel differences everywhere 0.44 and 0.060.
+  Compare("surface-normals-rippled-vs-smooth", *with_ripple, *without, 0.3f, 0.015f);
 }
 
 TEST_CASE("on a flat height field both normal sources give the undisplaced shading",
