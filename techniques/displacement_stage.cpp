@@ -551,8 +551,8 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   // Each LOD group's micro-edge mip, the level whose texel matches its micro-edge. Every shared
   // point must be displaced (and for surface normals differentiated) the same from both sides, so
   // it comes from what the neighbours share: an edge's own uv length and level for its points,
-  // level 0 for corners, the patch's longest micro-edge for interior points. Heights are sampled
-  // on the fixed mip, or prefiltered on these.
+  // the patch's longest micro-edge for interior points; corners, whose patches share nothing else,
+  // take the fixed mip, or level 0. Heights are sampled on the fixed mip, or prefiltered on these.
   const bool fixed_lod = settings_.height_lod >= 0.0f;
   const glm::vec2 uvs[3] = {UvOf(c[0]), UvOf(c[1]), UvOf(c[2])};
   float edge_lod[3], longest = 0.0f;
@@ -565,7 +565,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
-  const float corner_lod = fixed_lod ? settings_.height_lod : 0.0f;  // a corner's patches share nothing else
+  const float corner_lod = fixed_lod ? settings_.height_lod : 0.0f;
   heights.group_step_lod = {corner_lod, edge_lod[0], edge_lod[1], edge_lod[2], MicroEdgeLod(longest / inner)};
   heights.group_lod = heights.group_step_lod;
   if (fixed_lod) heights.group_lod.fill(settings_.height_lod);
@@ -630,7 +630,7 @@ void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, M
   // For surface normals each point's height gradient comes from central differences one texel of
   // its group's micro-edge mip apart, about one micro-edge (one texel of level 0 would give the
   // normals the texel-scale noise the micro-triangles do not resolve: bench-sphere at 1 px
-  // 29.7 dB against the exact image, against 30.4): those four neighbours are sampled with the
+  // 29.7 dB against the exact image, against 30.7): those four neighbours are sampled with the
   // points, in the same batches, as sets of `count` after them (+u, -u, +v, -v).
   const size_t sets = surface_normals ? 5 : 1;
   if (surface_normals) {

@@ -36,7 +36,8 @@ struct DisplacementSettings {
   bool uniform = false;       // true: every patch at uniform_level (bench-spec D)
   int uniform_level = 16;
   // Mip level of the height fetch. 0: the height field itself, the surface `knurl reference`
-  // ray-marches (bench-sphere at 1 px: 31.4 dB against it; 29.0 dB prefiltered per micro-edge).
+  // ray-marches (bench-sphere at 1 px, interiors at the longest edge's level: 31.4 dB against it,
+  // 29.0 dB prefiltered per micro-edge).
   // < 0: prefiltered, each point from the mip whose texel is one micro-edge long (smoother, less
   // geometric aliasing when minified, but brick edges become ramps).
   float height_lod = 0.0f;
