@@ -17,31 +17,19 @@ namespace {
 
 constexpr float kHeightScale = 0.04f;  // UV units (= world units here) of white
 
-// Smooth bumps, two and three periods per side, in [0.05, 0.95] (slopes up to ~0.2 at this scale).
-TextureLevel GentleField() {
-  TextureLevel level{64, 64, std::vector<uint32_t>(64 * 64)};
-  for (int y = 0; y < 64; ++y) {
-    for (int x = 0; x < 64; ++x) {
-      const double h = 0.5 + 0.25 * std::sin(2 * std::numbers::pi * 2 * x / 64.0) +
-                       0.2 * std::cos(2 * std::numbers::pi * 3 * y / 64.0);
-      level.texels[y * 64 + x] = PackRgba8(static_cast<uint32_t>(std::lround(h * 255)), 0, 0, 255);
-    }
-  }
-  return level;
-}
-
-// GentleField's bumps at `size`^2 texels, plus, with `noise`, a texel-scale ripple of +-noise/255
-// (a fixed hash per texel) that micro-triangles of several texels cannot resolve.
-TextureLevel RippledField(int size, int noise) {
+// Smooth bumps, two and three periods per side, in [0.05, 0.95] (slopes up to ~0.2 at this scale),
+// at `size`^2 texels; with `ripple`, plus a texel-scale ripple of +-ripple/255 (a fixed hash per
+// texel) that micro-triangles of several texels cannot resolve.
+TextureLevel GentleField(int size = 64, int ripple = 0) {
   TextureLevel level{size, size, std::vector<uint32_t>(static_cast<size_t>(size) * size)};
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
       const double h = 0.5 + 0.25 * std::sin(2 * std::numbers::pi * 2 * x / size) +
                        0.2 * std::cos(2 * std::numbers::pi * 3 * y / size);
       const uint32_t hash = (static_cast<uint32_t>(x) * 73856093u) ^ (static_cast<uint32_t>(y) * 19349663u);
-      const long ripple = noise == 0 ? 0 : static_cast<long>(hash % (2 * noise + 1)) - noise;
+      const long offset = ripple == 0 ? 0 : static_cast<long>(hash % (2 * ripple + 1)) - ripple;
       level.texels[static_cast<size_t>(y) * size + x] =
-          PackRgba8(static_cast<uint32_t>(std::clamp(std::lround(h * 255) + ripple, 0L, 255L)), 0, 0, 255);
+          PackRgba8(static_cast<uint32_t>(std::clamp(std::lround(h * 255) + offset, 0L, 255L)), 0, 0, 255);
     }
   }
   return level;
@@ -117,9 +105,9 @@ TEST_CASE("surface normals take the height's slope over a micro-edge, not over a
   // 512^2 texels seen at about 3 per pixel, diced at 4 px: each micro-edge spans ~12 texels. The
   // ripple's slope over one texel (+-8/255 per texel) would tilt the normals by up to ~0.3; over the
   // micro-edge it nearly vanishes, and the shading stays that of the field without the ripple.
-  Scene rippled = HeadOnQuad(RippledField(512, 8)), smooth = HeadOnQuad(RippledField(512, 0));
+  Scene rippled = HeadOnQuad(GentleField(512, 8)), smooth = HeadOnQuad(GentleField(512));
   RenderSettings settings = Displacement(DisplacementNormals::kSurface, rippled);
-  Displacement(DisplacementNormals::kSurface, smooth);
+  smooth.objects.front().displacement.normals = DisplacementNormals::kSurface;
   settings.dice_rate = 4.0f;
   const auto with_ripple = RenderScene(rippled, settings, kWidth, kHeight);
   const auto without = RenderScene(smooth, settings, kWidth, kHeight);
