@@ -149,7 +149,7 @@ TEST_CASE("head-on, displacement and relief of the same gentle height field agre
   relief.technique = Technique::kRelief;
   const auto searched = RenderScene(scene, relief, kWidth, kHeight);
   Compare("displacement-vs-relief", *displaced, *searched, 0.002f,
-          2e-4f);  // measured 1.0e-4, 5.8e-6
+          2e-4f);  // measured 1.6e-4, 8.3e-6
 }
 
 }  // namespace knurl::test
