@@ -45,14 +45,16 @@ HWY_INLINE VF BoundedCoordinate(VF u) {
 }
 
 // float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
-// nearest (RoundInRange). On AVX2 the bare conversion instruction: Highway's ConvertTo and
-// NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
+// nearest (RoundInRange). On AVX2 and AVX-512 the bare conversion instruction: Highway's ConvertTo
+// and NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
 // converts a dozen vectors. Lanes out of range (floored coordinates near the 1e6 limit on levels
 // over 2048 texels wide) give INT_MIN there instead of saturating; a repeat wrap's AND still puts
 // either in the level.
 HWY_INLINE VI TruncateInRange(VF x) {
 #if HWY_TARGET == HWY_AVX2
   return VI{_mm256_cvttps_epi32(x.raw)};
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  return VI{_mm512_cvttps_epi32(x.raw)};
 #else
   return hn::ConvertTo(DI(), x);
 #endif
@@ -60,6 +62,8 @@ HWY_INLINE VI TruncateInRange(VF x) {
 HWY_INLINE VI RoundInRange(VF x) {
 #if HWY_TARGET == HWY_AVX2
   return VI{_mm256_cvtps_epi32(x.raw)};  // MXCSR's default rounding: to nearest, ties to even
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  return VI{_mm512_cvtps_epi32(x.raw)};  // as on AVX2
 #else
   return hn::NearestInt(x);
 #endif
