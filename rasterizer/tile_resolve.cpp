@@ -9,29 +9,12 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/frame_buffer.h"
+#include "rasterizer/in_range_conversion-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-// float -> int32 by truncation of values within int32's range: on x86 the bare conversion
-// instruction, without the four instructions per vector Highway's ConvertTo adds to saturate lanes
-// out of range.
-template <class D>
-HWY_INLINE hn::Vec<hn::RebindToSigned<D>> TruncateInRange(D d, hn::Vec<D> v) {
-  [[maybe_unused]] constexpr size_t kBytes = hn::MaxLanes(d) * sizeof(float);
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  if constexpr (kBytes == 64) return {_mm512_cvttps_epi32(v.raw)};
-#endif
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-  if constexpr (kBytes == 32) return {_mm256_cvttps_epi32(v.raw)};
-#endif
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3
-  if constexpr (kBytes == 16) return {_mm_cvttps_epi32(v.raw)};
-#endif
-  return hn::ConvertTo(hn::RebindToSigned<D>(), v);
-}
 
 // Linear float -> UNORM8 as OpenGL stores to GL_RGBA8: clamp to [0, 1] (NaN -> 0), round to nearest.
 template <class D>

@@ -19,6 +19,7 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/fragments-inl.h"
+#include "rasterizer/in_range_conversion-inl.h"
 #include "rasterizer/word_gather-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -44,30 +45,11 @@ HWY_INLINE VF BoundedCoordinate(VF u) {
   return hn::IfThenElseZero(hn::Lt(hn::Abs(u), hn::Set(df, 1e6f)), u);
 }
 
-// float -> int32 of values within int32's range by truncation (TruncateInRange) or rounding to
-// nearest (RoundInRange). On AVX2 and AVX-512 the bare conversion instruction: Highway's ConvertTo
-// and NearestInt add four instructions each to saturate out-of-range lanes, and a trilinear sample
-// converts a dozen vectors. Lanes out of range (floored coordinates near the 1e6 limit on levels
-// over 2048 texels wide) give INT_MIN there instead of saturating; a repeat wrap's AND still puts
-// either in the level.
-HWY_INLINE VI TruncateInRange(VF x) {
-#if HWY_TARGET == HWY_AVX2
-  return VI{_mm256_cvttps_epi32(x.raw)};
-#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  return VI{_mm512_cvttps_epi32(x.raw)};
-#else
-  return hn::ConvertTo(DI(), x);
-#endif
-}
-HWY_INLINE VI RoundInRange(VF x) {
-#if HWY_TARGET == HWY_AVX2
-  return VI{_mm256_cvtps_epi32(x.raw)};  // MXCSR's default rounding: to nearest, ties to even
-#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  return VI{_mm512_cvtps_epi32(x.raw)};  // as on AVX2
-#else
-  return hn::NearestInt(x);
-#endif
-}
+// float -> int32 of the lanes' values (rasterizer/in_range_conversion-inl.h: the bare instruction on
+// x86). Lanes out of range (floored coordinates near the 1e6 limit on levels over 2048 texels wide)
+// give INT_MIN there instead of saturating; a repeat wrap's AND still puts either in the level.
+HWY_INLINE VI TruncateInRange(VF x) { return TruncateInRange(DF(), x); }
+HWY_INLINE VI RoundInRange(VF x) { return RoundInRange(DF(), x); }
 
 // base[index[i]] in lane i.
 HWY_INLINE VU GatherTexels(const uint32_t* HWY_RESTRICT base, VI index) {
