@@ -32,18 +32,10 @@ using MF = hn::Mask<DF>;
 
 // Screen-space derivatives, coarse per 2x2 quad like GLSL dFdxCoarse (and llvmpipe): the difference
 // of the quad's top-right and top-left (ddx), bottom-left and top-left (ddy), for all four lanes.
-// Lanes of a quad are (0,0), (1,0), (0,1), (1,1), one quad per 128-bit block.
-HWY_INLINE VF BroadcastQuadPair(VF v) {
-  const hn::Repartition<uint64_t, DF> d64;
-  const auto pairs = hn::BitCast(d64, v);
-  return hn::BitCast(DF(), hn::InterleaveLower(pairs, pairs));
-}
-HWY_INLINE VF Ddx(VF v) {
-  return hn::DupEven(BroadcastQuadPair(hn::Sub(hn::DupOdd(v), hn::DupEven(v))));
-}
-HWY_INLINE VF Ddy(VF v) {
-  return hn::DupEven(BroadcastQuadPair(hn::Sub(hn::Shuffle1032(v), v)));
-}
+// Lanes of a quad are (0,0), (1,0), (0,1), (1,1), one quad per 128-bit block, so each is two
+// in-block broadcasts and a subtraction (the top-left broadcast shared by both).
+HWY_INLINE VF Ddx(VF v) { return hn::Sub(hn::Broadcast<1>(v), hn::Broadcast<0>(v)); }
+HWY_INLINE VF Ddy(VF v) { return hn::Sub(hn::Broadcast<2>(v), hn::Broadcast<0>(v)); }
 
 // The fragments of one batch. Varyings are interpolated only when asked for, from the triangle's
 // planes; a batch packed from quads of several triangles carries them interpolated instead.
