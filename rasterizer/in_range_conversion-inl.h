@@ -19,39 +19,36 @@ HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
 
-template <class D>
-HWY_INLINE hwy::HWY_NAMESPACE::Vec<hwy::HWY_NAMESPACE::RebindToSigned<D>> TruncateInRange(
+// kRound: to nearest by MXCSR's default mode (ties to even, as NearestInt), else by truncation (as
+// ConvertTo).
+template <bool kRound, class D>
+HWY_INLINE hwy::HWY_NAMESPACE::Vec<hwy::HWY_NAMESPACE::RebindToSigned<D>> ConvertInRange(
     D d, hwy::HWY_NAMESPACE::Vec<D> v) {
   namespace hn = hwy::HWY_NAMESPACE;
   [[maybe_unused]] constexpr size_t kBytes = hn::MaxLanes(d) * sizeof(float);
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  if constexpr (kBytes == 64) return {_mm512_cvttps_epi32(v.raw)};
+  if constexpr (kBytes == 64) return {kRound ? _mm512_cvtps_epi32(v.raw) : _mm512_cvttps_epi32(v.raw)};
 #endif
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-  if constexpr (kBytes == 32) return {_mm256_cvttps_epi32(v.raw)};
+  if constexpr (kBytes == 32) return {kRound ? _mm256_cvtps_epi32(v.raw) : _mm256_cvttps_epi32(v.raw)};
 #endif
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3
-  if constexpr (kBytes == 16) return {_mm_cvttps_epi32(v.raw)};
+  if constexpr (kBytes == 16) return {kRound ? _mm_cvtps_epi32(v.raw) : _mm_cvttps_epi32(v.raw)};
 #endif
-  return hn::ConvertTo(hn::RebindToSigned<D>(), v);
+  if constexpr (kRound) {
+    return hn::NearestInt(v);
+  } else {
+    return hn::ConvertTo(hn::RebindToSigned<D>(), v);
+  }
 }
 
-// Rounds by MXCSR's default mode: to nearest, ties to even, as NearestInt does.
 template <class D>
-HWY_INLINE hwy::HWY_NAMESPACE::Vec<hwy::HWY_NAMESPACE::RebindToSigned<D>> RoundInRange(
-    D d, hwy::HWY_NAMESPACE::Vec<D> v) {
-  namespace hn = hwy::HWY_NAMESPACE;
-  [[maybe_unused]] constexpr size_t kBytes = hn::MaxLanes(d) * sizeof(float);
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  if constexpr (kBytes == 64) return {_mm512_cvtps_epi32(v.raw)};
-#endif
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-  if constexpr (kBytes == 32) return {_mm256_cvtps_epi32(v.raw)};
-#endif
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_SSSE3
-  if constexpr (kBytes == 16) return {_mm_cvtps_epi32(v.raw)};
-#endif
-  return hn::NearestInt(v);
+HWY_INLINE auto TruncateInRange(D d, hwy::HWY_NAMESPACE::Vec<D> v) {
+  return ConvertInRange<false>(d, v);
+}
+template <class D>
+HWY_INLINE auto RoundInRange(D d, hwy::HWY_NAMESPACE::Vec<D> v) {
+  return ConvertInRange<true>(d, v);
 }
 
 }  // namespace HWY_NAMESPACE
