@@ -255,6 +255,18 @@ class BatchShader {
     }
   }
 
+  // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group
+  // only whole batches, the group's next place itself, so a batch that joins the group is not
+  // copied there (perf put a seventh of bench-wall T's tile raster on the copy). Packed batches
+  // never join such a group, so nothing else is written there before the batch is submitted.
+  HWY_INLINE Fragments& NextFragments() {
+    if constexpr (kGroup > 1 && !GroupsAllBatches<Functor>()) {
+      return batches_[count_].in;
+    } else {
+      return next_in_;
+    }
+  }
+
   // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
   // quads are packed).
   // `large_triangle`: the batch's triangle spans more than a 16x16 box (see GroupsAllBatches).
@@ -340,7 +352,7 @@ class BatchShader {
       Write(in, out, where);
     } else {
       FragmentBatch& b = batches_[count_];
-      b.in = in;
+      if (&in != &b.in) b.in = in;
       if (in.varyings) {  // a packed batch: the next one is packed into packed_varyings_
         std::copy(in.varyings, in.varyings + packed_varying_count_, group_varyings_[count_]);
         b.in.varyings = group_varyings_[count_];
@@ -429,6 +441,7 @@ class BatchShader {
   const Functor& functor_;
   const TileShadeJob& job_;
   Fragments packed_in_;
+  Fragments next_in_;  // see NextFragments
   VF packed_varyings_[kMaxVaryings];
   int packed_varying_count_ = 0;
   Pending packed_{.quads = 0};
@@ -480,25 +493,29 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     VF lane_x, lane_y;
     if (!CoveredLanes(job, t, be, px, py, batch, clip_to_viewport, cover, lane_x, lane_y)) continue;
 
-    Fragments in;
-    in.rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
-    in.rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
-    in.x = hn::Add(hn::Set(df, static_cast<float>(px) + 0.5f), lane_x);
-    in.y = hn::Add(hn::Set(df, static_cast<float>(py) + 0.5f), lane_y);
-    in.depth = DepthAt(t, in.rel_x, in.rel_y);
+    const VF rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
+    const VF rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
+    const VF depth = DepthAt(t, rel_x, rel_y);
     float* depth_ptr = job.depth + block_offset + batch * n;
     shader.BeforeDepthTest(block_offset + batch * n, cover);
     const VF old_depth = hn::Load(df, depth_ptr);
     MF active = cover;
     if (job.state.depth_test && !Functor::kWritesDepth) {
-      active = hn::And(active, hn::Lt(in.depth, old_depth));  // early depth, GL_LESS
+      active = hn::And(active, hn::Lt(depth, old_depth));  // early depth, GL_LESS
       if (hn::AllFalse(df, active)) continue;
     }
-    const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), in.rel_y,
-                                hn::MulAdd(hn::Set(df, t.inv_w.dx), in.rel_x, hn::Set(df, t.inv_w.c)));
+    const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), rel_y,
+                                hn::MulAdd(hn::Set(df, t.inv_w.dx), rel_x, hn::Set(df, t.inv_w.c)));
+    Fragments& in = shader.NextFragments();
+    in.rel_x = rel_x, in.rel_y = rel_y;
+    in.x = hn::Add(hn::Set(df, static_cast<float>(px) + 0.5f), lane_x);
+    in.y = hn::Add(hn::Set(df, static_cast<float>(py) + 0.5f), lane_y);
+    in.depth = depth;
     in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
     in.active = active;
     in.planes = t.VaryingPlanes();
+    in.varyings = nullptr;
+    in.quad_derivatives = nullptr;
 
     shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count, large_triangle);
   }
