@@ -24,6 +24,10 @@ class IndexedMeshSource final : public GeometrySource {
                     int varying_count, std::span<const uint32_t> indices,
                     const glm::mat4& model_view_projection);
 
+  // The same mesh in another frame: only the transform changes, and the index checks and chunk
+  // tables of the constructor are not done again.
+  void SetModelViewProjection(const glm::mat4& model_view_projection) { mvp_ = model_view_projection; }
+
   int VaryingCount() const override { return varying_count_; }
   void Prepare() override;
   size_t ChunkCount() const override;

@@ -14,7 +14,8 @@ namespace knurl {
 struct SceneRenderer::ObjectDraw {
   SurfaceVertices vertices;
   std::vector<float> tangent_lit;  // LightingSpace::kTangentPerVertex: kTangentLitVaryingCount per vertex
-  std::unique_ptr<GeometrySource> geometry;
+  std::unique_ptr<GeometrySource> geometry;  // displacement: diced again for every frame's view
+  std::unique_ptr<IndexedMeshSource> mesh;   // the others: one source kept across frames
   SurfaceParams params;
   Technique technique;
   DrawCommand command;
@@ -181,6 +182,12 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
         quads ? std::span<const uint32_t>(object.quad_patches) : std::span<const uint32_t>(), *object.material.height,
         displacement, view_projection, width, height);
   }
+  return MakeMeshSource(i, view_projection);
+}
+
+std::unique_ptr<IndexedMeshSource> SceneRenderer::MakeMeshSource(size_t i, const glm::mat4& view_projection) const {
+  const ObjectDraw& draw = *objects_[i];
+  const SceneObject& object = scene_.objects[i];
   if (draw.params.lighting_space == LightingSpace::kTangentPerVertex) {
     return std::make_unique<IndexedMeshSource>(draw.vertices.positions, draw.tangent_lit, kTangentLitVaryingCount,
                                                object.mesh->indices, view_projection);
@@ -255,8 +262,15 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.params.eye = EyeAt(frame);
     draw.params.view_projection = view_projection;
     draw.params.shadow_map = settings_.shadows ? shadow_view_ : ShadowMapView{};
-    draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, false);
-    draw.command.geometry = draw.geometry.get();
+    if (draw.technique == Technique::kDisplacement) {
+      draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, false);
+      draw.command.geometry = draw.geometry.get();
+    } else {
+      // The vertices, varyings and tangent_lit stay where they are (rewritten in place above).
+      if (!draw.mesh) draw.mesh = MakeMeshSource(i, view_projection);
+      draw.mesh->SetModelViewProjection(view_projection);
+      draw.command.geometry = draw.mesh.get();
+    }
     commands.push_back(draw.command);
   }
   // The sky gradient in colour images only: debug views keep a flat background.

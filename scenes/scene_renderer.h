@@ -58,6 +58,7 @@ class SceneRenderer {
   // and no back-face culling, so no shading normals and no skipping of back-facing patches.
   std::unique_ptr<GeometrySource> MakeGeometry(size_t object, const glm::mat4& view_projection, int width,
                                                int height, float dice_scale, bool shadow_pass) const;
+  std::unique_ptr<IndexedMeshSource> MakeMeshSource(size_t object, const glm::mat4& view_projection) const;
   void RenderShadowMap(Renderer& renderer);
 
   const Scene& scene_;

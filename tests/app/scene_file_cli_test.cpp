@@ -83,6 +83,13 @@ TEST_CASE("render --frames writes one zero-padded numbered file per frame", "[cl
   REQUIRE(single.exit_code == 0);
   CHECK(std::filesystem::exists(dir + "/one.0007.png"));
 
+  // A run's later frames keep the first frame's mesh source, with the new view: each is the frame
+  // rendered alone, byte for byte.
+  const KnurlRun alone = RunKnurl("render --scene " + scene + " --frame 3 -o " + dir + "/alone.####.png");
+  INFO(alone.err);
+  REQUIRE(alone.exit_code == 0);
+  CHECK(ReadText(dir + "/alone.0003.png") == ReadText(dir + "/anim.0003.png"));
+
   const KnurlRun list =
       RunKnurl("render --scene " + scene + " --frames \"1, 12345\" -o " + dir + "/b.##.png");
   INFO(list.err);
