@@ -514,7 +514,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
     in.active = active;
     in.planes = t.VaryingPlanes();
-    in.varyings = nullptr;
+    in.varyings = nullptr;  // the place is reused: not an earlier batch's
     in.quad_derivatives = nullptr;
 
     shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count, large_triangle);
