@@ -258,7 +258,8 @@ class BatchShader {
   // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group
   // only whole batches, the group's next place itself, so a batch that joins the group is not
   // copied there (perf put a seventh of bench-wall T's tile raster on the copy). Packed batches
-  // never join such a group, so nothing else is written there before the batch is submitted.
+  // never join such a group, so nothing else is written there before the batch is submitted, and
+  // its varyings and quad_derivatives stay null, as in next_in_.
   HWY_INLINE Fragments& NextFragments() {
     if constexpr (kGroup > 1 && !GroupsAllBatches<Functor>()) {
       return batches_[count_].in;
@@ -514,8 +515,6 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
     in.active = active;
     in.planes = t.VaryingPlanes();
-    in.varyings = nullptr;  // the place is reused: not an earlier batch's
-    in.quad_derivatives = nullptr;
 
     shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count, large_triangle);
   }
