@@ -35,6 +35,13 @@ constexpr int kQuadBlocksPerTileSide = kTileSize / kQuadBlockSize;  // 16
 // 4096 pixels on a side); larger triangles take the int64 scalar path for those blocks.
 constexpr int64_t kInt32EdgeStepLimit = int64_t{1} << 20;
 
+// Across a strip of four 4x4 blocks (16x4 pixels, strip_coverage-inl.h) an edge's value varies by at
+// most 256 (15 |a| + 3 |b|) < 2^12 (|a| + |b|) from the strip's first pixel: below 2^29 when
+// |a| + |b| < 2^17, so with |E| < 2^30 at the first pixel every value fits int32.
+constexpr int64_t kStripEdgeStepLimit = int64_t{1} << 17;
+constexpr int64_t kStripFirstEdgeLimit = int64_t{1} << 30;
+static_assert((kStripEdgeStepLimit << 12) + kStripFirstEdgeLimit < (int64_t{1} << 31));
+
 // Largest 1/w accepted (w >= 2^-64). Plane coefficients of 1/w and varying/w (varyings up to the
 // loaders' 1e7 ~ 2^24) are differences over edges >= 1/256 pixel divided by areas >= 2^-16
 // pixel^2, so they stay below about 2^64 * 2^24 * 2^16 * 2^16 = 2^120, inside float's 2^128; a

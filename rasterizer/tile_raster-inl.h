@@ -38,6 +38,7 @@
 
 #include "rasterizer/fragments-inl.h"
 #include "rasterizer/renderer.h"
+#include "rasterizer/strip_coverage-inl.h"
 #include "rasterizer/triangle_setup.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -229,6 +230,16 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
+// Window depth at the lanes (pixel centre minus the triangle's reference point).
+HWY_INLINE VF DepthAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
+  const DF df;
+  const VF depth = hn::MulAdd(hn::Set(df, t.depth.dy), rel_y, hn::MulAdd(hn::Set(df, t.depth.dx), rel_x, hn::Set(df, t.depth.c)));
+  // GL clamps window z to the depth range: the float plane of a hostile sliver (w from 1e-7 to
+  // 1e37 across it) can extrapolate far outside [0, 1] at a pixel centre, and such a fragment
+  // must neither vanish nor draw over everything.
+  return hn::Min(hn::Max(depth, hn::Zero(df)), hn::Set(df, 1.0f));
+}
+
 // Shades batches as they come: full ones at once, the partly covered quads of triangles packed
 // into full batches, and, for functors that take groups, up to kGroupBatches of those at a time
 // (see the header).
@@ -248,6 +259,30 @@ class BatchShader {
     if constexpr (kGroup > 1) {
       for (size_t i = 0; i < count_; ++i) {
         if (SharesPixel(pending_[i], pixel_offset, cover_lanes)) {
+          ShadeGroup();
+          return;
+        }
+      }
+    }
+  }
+
+  // The same for a strip's covered quads: they may share pixels only with batches of earlier
+  // triangles.
+  HWY_INLINE void BeforeStripDepthTest(const StripQuads& s) {
+    const bool carried = packed_.quads != 0 && packed_in_.varyings != nullptr;
+    if (!carried && count_ == 0) return;
+    alignas(64) int32_t pixels[16];
+    hn::Store(s.pixels, DI(), pixels);
+    const auto shares_pixel = [&](const Pending& p) {
+      for (size_t i = 0; i < s.count; ++i) {
+        if (SharesQuadPixel(p, static_cast<size_t>(s.offsets[i]), static_cast<uint32_t>(pixels[i]))) return true;
+      }
+      return false;
+    };
+    if (carried && shares_pixel(packed_)) ShadePacked();
+    if constexpr (kGroup > 1) {
+      for (size_t i = 0; i < count_; ++i) {
+        if (shares_pixel(pending_[i])) {
           ShadeGroup();
           return;
         }
@@ -285,6 +320,68 @@ class BatchShader {
       Shade(in, whole, large_triangle || GroupsAllBatches<Functor>());
     } else {
       Pack(in, old_depth, pixel_offset, lanes, quads, varying_count);
+    }
+  }
+
+  // The covered quads of a strip of triangle t (ShadeInStrips) go straight into packed batches, in
+  // lane order, with the early depth test there; quads of the triangle no pixel of which passes it
+  // still take their place in the batch.
+  HWY_INLINE void PackStrip(const TriangleSetup& t, const StripQuads& s) {
+    if constexpr (kQuads > 1) {
+      BeforeStripDepthTest(s);
+      const DF df;
+      const DI di;
+      const VI lane = hn::Iota(di, 0), lane_quad = hn::ShiftRight<2>(lane);
+      const VI pixel_x = hn::And(lane, hn::Set(di, 1)), pixel_y = hn::And(hn::ShiftRight<1>(lane), hn::Set(di, 1));
+      const VI pixel_bit = hn::Shl(hn::Set(di, 1), hn::And(lane, hn::Set(di, 3)));
+      const VF to_rel_x = hn::Set(df, static_cast<float>(job_.tile_x0 - t.min_x));
+      const VF to_rel_y = hn::Set(df, static_cast<float>(job_.tile_y0 - t.min_y));
+      const VF to_centre_x = hn::Set(df, static_cast<float>(job_.tile_x0) + 0.5f);
+      const VF to_centre_y = hn::Set(df, static_cast<float>(job_.tile_y0) + 0.5f);
+      const bool early_depth = job_.state.depth_test && !Functor::kWritesDepth;
+      for (size_t taken = 0; taken < s.count;) {
+        const size_t first = packed_.quads;
+        const size_t count = std::min(kQuads - first, s.count - taken);
+        if (first == 0) {  // a new batch, on the triangle's planes
+          packed_in_.planes = t.VaryingPlanes(), packed_in_.varyings = nullptr, packed_in_.quad_derivatives = nullptr;
+          packed_in_.active = hn::FirstN(df, 0);
+          packed_.lanes = 0;
+        }
+        // Lanes of quads first .. first + count - 1 take strip quads taken .. taken + count - 1.
+        const MF into = hn::RebindMask(df, hn::AndNot(hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(first))),
+                                                      hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(first + count)))));
+        const VI source = hn::And(hn::Add(lane_quad, hn::Set(di, static_cast<int32_t>(taken - first))),
+                                  hn::Set(di, static_cast<int32_t>(hn::Lanes(di) - 1)));
+        const auto from = hn::IndicesFromVec(di, source);
+        const VF x = hn::ConvertTo(df, hn::Add(hn::TableLookupLanes(s.x, from), pixel_x));
+        const VF y = hn::ConvertTo(df, hn::Add(hn::TableLookupLanes(s.y, from), pixel_y));
+        const VI offset = hn::IfThenElseZero(hn::RebindMask(di, into),
+                                             hn::Add(hn::TableLookupLanes(s.offset, from), hn::And(lane, hn::Set(di, 3))));
+        const MF cover = hn::And(into, hn::RebindMask(df, hn::TestBit(hn::TableLookupLanes(s.pixels, from), pixel_bit)));
+        Fragments in;
+        in.rel_x = hn::Add(x, to_rel_x), in.rel_y = hn::Add(y, to_rel_y);
+        in.depth = DepthAt(t, in.rel_x, in.rel_y);
+        const VF old_depth = hn::GatherIndex(df, job_.depth, offset);
+        in.active = early_depth ? hn::And(cover, hn::Lt(in.depth, old_depth)) : cover;
+        const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), in.rel_y,
+                                    hn::MulAdd(hn::Set(df, t.inv_w.dx), in.rel_x, hn::Set(df, t.inv_w.c)));
+        in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
+        const auto take = [&](VF packed, VF source_lanes) { return hn::IfThenElse(into, source_lanes, packed); };
+        packed_in_.x = take(packed_in_.x, hn::Add(x, to_centre_x)), packed_in_.y = take(packed_in_.y, hn::Add(y, to_centre_y));
+        packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
+        packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
+        packed_.old_depth = take(packed_.old_depth, old_depth);
+        packed_in_.active = hn::Or(packed_in_.active, in.active);
+        if (packed_in_.varyings) {  // the batch holds an earlier triangle's quads
+          in.planes = t.VaryingPlanes();
+          for (int k = 0; k < t.varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], in.Varying(k));
+        }
+        packed_.lanes |= LaneBits(in.active);
+        for (size_t q = 0; q < count; ++q) packed_.quad_offset[first + q] = static_cast<size_t>(s.offsets[taken + q]);
+        packed_.quads = first + count;
+        taken += count;
+        if (packed_.quads == kQuads) ShadePacked();
+      }
     }
   }
 
@@ -339,6 +436,18 @@ class BatchShader {
       const size_t into = p.quad_offset[q] - pixel_offset;  // wraps when below: then never < 4 * kQuads
       if (into >= 4 * kQuads) continue;
       if ((p.lanes >> (4 * q)) & (cover_lanes >> into) & 0xFu) return true;
+    }
+    return false;
+  }
+
+  // Whether p has a pixel of the quad at `quad_offset` whose pixels are bits `quad_pixels`.
+  static HWY_INLINE bool SharesQuadPixel(const Pending& p, size_t quad_offset, uint32_t quad_pixels) {
+    if (p.quads == 0) {
+      const size_t into = quad_offset - p.quad_offset[0];  // wraps when below: then never < 4 * kQuads
+      return into < 4 * kQuads && ((p.lanes >> into) & quad_pixels) != 0;
+    }
+    for (size_t q = 0; q < p.quads; ++q) {
+      if (p.quad_offset[q] == quad_offset && ((p.lanes >> (4 * q)) & quad_pixels) != 0) return true;
     }
     return false;
   }
@@ -470,16 +579,6 @@ HWY_INLINE bool CoveredLanes(const TileShadeJob& job, const TriangleSetup& t, co
   return !hn::AllFalse(df, cover);
 }
 
-// Window depth at the lanes (pixel centre minus the triangle's reference point).
-HWY_INLINE VF DepthAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
-  const DF df;
-  const VF depth = hn::MulAdd(hn::Set(df, t.depth.dy), rel_y, hn::MulAdd(hn::Set(df, t.depth.dx), rel_x, hn::Set(df, t.depth.c)));
-  // GL clamps window z to the depth range: the float plane of a hostile sliver (w from 1e-7 to
-  // 1e37 across it) can extrapolate far outside [0, 1] at a pixel centre, and such a fragment
-  // must neither vanish nor draw over everything.
-  return hn::Min(hn::Max(depth, hn::Zero(df)), hn::Set(df, 1.0f));
-}
-
 template <class Functor>
 HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
                            bool large_triangle, int block_x, int block_y, const BlockEdges& be,
@@ -550,6 +649,42 @@ HWY_INLINE bool ShadeInOneBlock(BatchShader<Functor>& shader, const TileShadeJob
   return true;
 }
 
+// A triangle within a 16x16 box (not `large_triangle`) whose pixels in the tile (box x0..x1,
+// y0..y1) span several 4x4 blocks, as most of a finely tessellated mesh's do, is covered strip by
+// strip (strip_coverage-inl.h) and its quads packed into batches as they come: no classification
+// and no batch per 4x4 block, each holding a few quads. False, and nothing done, where the edges
+// are not exact in int32 over the strips (then the caller classifies).
+template <class Functor>
+HWY_INLINE bool ShadeInStrips(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
+                              int x0, int y0, int x1, int y1) {
+  const DI di;
+  const int strip_blocks = static_cast<int>(hn::Lanes(di)) / 4;
+  if (strip_blocks < 2 || !StripEdgesFitInt32(t)) return false;
+  const int bx_begin = (x0 - job.tile_x0) / 4, bx_end = (x1 - job.tile_x0) / 4;
+  const int by_begin = (y0 - job.tile_y0) / 4, by_end = (y1 - job.tile_y0) / 4;
+  const int bx_last = bx_begin + (bx_end - bx_begin) / strip_blocks * strip_blocks;  // the last strip's
+  // |E| is largest at a corner of the strips' first pixels.
+  for (const EdgeFunction& e : t.edges) {
+    for (const int bx : {bx_begin, bx_last}) {
+      for (const int by : {by_begin, by_end}) {
+        const int64_t value = EvaluateEdge(e, job.tile_x0 + 4 * bx, job.tile_y0 + 4 * by);
+        if (value <= -kStripFirstEdgeLimit || value >= kStripFirstEdgeLimit) return false;
+      }
+    }
+  }
+  StripQuads s;
+  for (int by = by_begin; by <= by_end; ++by) {
+    int32_t e0[3];
+    for (int i = 0; i < 3; ++i) e0[i] = static_cast<int32_t>(EvaluateEdge(t.edges[i], job.tile_x0 + 4 * bx_begin, job.tile_y0 + 4 * by));
+    for (int bx = bx_begin; bx <= bx_last; bx += strip_blocks) {
+      CoverStrip(t, e0, bx, by, job.tile_w - 4 * bx, job.tile_h - 4 * by, s);
+      if (s.count != 0) shader.PackStrip(t, s);
+      for (int i = 0; i < 3; ++i) e0[i] += t.edges[i].a * 256 * 4 * strip_blocks;
+    }
+  }
+  return true;
+}
+
 template <class Functor>
 void RasterizeTile(const TileShadeJob& job) {
   const Functor functor(job.params);
@@ -562,7 +697,8 @@ void RasterizeTile(const TileShadeJob& job) {
     const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
     if (x0 > x1 || y0 > y1) continue;
     const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
-    if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1)) {
+    if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1) ||
+        (!large_triangle && ShadeInStrips(shader, job, t, x0, y0, x1, y1))) {
       shader.EndTriangle(t);
       continue;
     }

@@ -32,16 +32,20 @@ TEST_CASE("a functor shading batches in groups draws the frame one shading them 
   // Overlapping triangles at random depths, near and far in random order: a group written after
   // the next triangle's depth test would let far fragments through. Large ones, then small ones
   // (a pixel or two: their quads are packed into batches carried on to the next triangle and into
-  // groups), in pairs of the same corners so that a pair's second meets the first's pending quads.
+  // groups), in pairs of the same corners so that a pair's second meets the first's pending quads,
+  // then pairs of a few pixels across (covered strip by strip, ShadeInStrips).
   std::uniform_real_distribution<double> small_x(20.0, 180.0), small_y(20.0, 130.0), corner(-1.5, 1.5);
+  std::uniform_real_distribution<double> strip_corner(-7.0, 7.0);
   std::vector<ClipVertex> vertices;
   glm::dvec2 corners[3];
-  for (int t = 0; t < 1060; ++t) {
+  for (int t = 0; t < 1460; ++t) {
     const float z = static_cast<float>(depth(rng));
     const std::vector<float> varyings = {static_cast<float>(t), static_cast<float>(val(rng)), z, 1.0f};
     if (t >= 60 && t % 2 == 0) {
       const glm::dvec2 centre(small_x(rng), small_y(rng));
-      for (glm::dvec2& c : corners) c = centre + glm::dvec2(corner(rng), corner(rng));
+      for (glm::dvec2& c : corners) {
+        c = centre + (t < 1060 ? glm::dvec2(corner(rng), corner(rng)) : glm::dvec2(strip_corner(rng), strip_corner(rng)));
+      }
     }
     for (int k = 0; k < 3; ++k) {
       const glm::dvec2 p = t < 60 ? glm::dvec2(coord(rng), coord(rng) * 0.75) : corners[k];

@@ -203,4 +203,45 @@ TEST_CASE("SIMD coverage equals scalar edge evaluation on every Highway target",
   hwy::SetSupportedTargetsForTest(0);
 }
 
+TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on every Highway target",
+          "[coverage][simd]") {
+  // Within a 16x16 box, over several 4x4 blocks (ShadeInStrips), and across the tiles' and the
+  // image's right and bottom edges (203 x 151: the last tiles are 11 x 23 pixels, so an edge of the
+  // image runs between a quad's two columns and two rows).
+  const int w = 203, h = 151;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> centre_x(-8.0, 211.0), centre_y(-8.0, 159.0), corner(-7.9, 7.9);
+  std::vector<ClipVertex> triangles;
+  for (int i = 0; i < 400; ++i) {
+    const double cx = centre_x(rng), cy = centre_y(rng);
+    for (int k = 0; k < 3; ++k) triangles.push_back(ScreenVertex(cx + corner(rng), cy + corner(rng), w, h));
+  }
+  const auto targets = RunnableTargets();
+  REQUIRE(!targets.empty());
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    int covered_pixels = 0;
+    for (size_t t = 0; t < triangles.size() / 3; ++t) {
+      std::vector<ClipVertex> one(triangles.begin() + 3 * t, triangles.begin() + 3 * t + 3);
+      const auto counts = CountCoverage(one, w, h, 1);
+      alignas(8) std::byte storage[TriangleSetupBytes(0)];
+      auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
+      const bool any = SetupTriangle(one[0], one[1], one[2], 0, {w, h}, CullMode::kNone, setup);
+      int mismatches = 0, first_x = -1, first_y = -1;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          bool covered = any && x >= setup.min_x && x <= setup.max_x && y >= setup.min_y && y <= setup.max_y;
+          for (int e = 0; e < 3 && covered; ++e) covered = EvaluateEdge(setup.edges[e], x, y) >= 0;
+          covered_pixels += covered;
+          if (counts[y * w + x] != (covered ? 1u : 0u) && mismatches++ == 0) first_x = x, first_y = y;
+        }
+      }
+      INFO("target " << TargetName(target) << " triangle " << t << " first mismatch " << first_x << "," << first_y);
+      REQUIRE(mismatches == 0);
+    }
+    CHECK(covered_pixels > 400 * 10);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 }  // namespace knurl::test
