@@ -361,7 +361,7 @@ class BatchShader {
         Fragments in;
         in.rel_x = hn::Add(x, to_rel_x), in.rel_y = hn::Add(y, to_rel_y);
         in.depth = DepthAt(t, in.rel_x, in.rel_y);
-        const VF old_depth = hn::GatherIndex(df, job_.depth, offset);
+        const VF old_depth = StripOldDepth(s, taken, first, count, offset);
         in.active = early_depth ? hn::And(cover, hn::Lt(in.depth, old_depth)) : cover;
         const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), in.rel_y,
                                     hn::MulAdd(hn::Set(df, t.inv_w.dx), in.rel_x, hn::Set(df, t.inv_w.c)));
@@ -383,6 +383,24 @@ class BatchShader {
         if (packed_.quads == kQuads) ShadePacked();
       }
     }
+  }
+
+  // The depth buffer under lanes of quads first .. first + count - 1, which take strip quads taken
+  // on (`offset`: each lane's pixel, 0 in the other lanes). On AVX-512 each quad's four depths are
+  // one 128-bit load into its lanes, a quarter of the gather's cost there (perf, bench-sphere T).
+  HWY_INLINE VF StripOldDepth(const StripQuads& s, size_t taken, size_t first, size_t count, VI offset) const {
+#if HWY_TARGET <= HWY_AVX3
+    (void)offset;
+    __m512 depth = _mm512_setzero_ps();
+    for (size_t q = 0; q < count; ++q) {
+      const auto lanes = static_cast<__mmask16>(0xFu << (4 * (first + q)));
+      depth = _mm512_mask_broadcast_f32x4(depth, lanes, _mm_loadu_ps(job_.depth + s.offsets[taken + q]));
+    }
+    return VF{depth};
+#else
+    (void)s, (void)taken, (void)first, (void)count;
+    return hn::GatherIndex(DF(), job_.depth, offset);
+#endif
   }
 
   // After each triangle: a part-filled packed batch still reading the triangle's planes takes its
