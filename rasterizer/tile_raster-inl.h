@@ -387,7 +387,7 @@ class BatchShader {
 
   // The depth buffer under lanes of quads first .. first + count - 1, which take strip quads taken
   // on (`offset`: each lane's pixel, 0 in the other lanes). On AVX-512 each quad's four depths are
-  // one 128-bit load into its lanes, a quarter of the gather's cost there (perf, bench-sphere T).
+  // one 128-bit load into its lanes: the 16-lane gather had been 9 % of bench-sphere T's tile raster.
   HWY_INLINE VF StripOldDepth(const StripQuads& s, size_t taken, size_t first, size_t count, VI offset) const {
 #if HWY_TARGET <= HWY_AVX3
     (void)offset;
@@ -667,11 +667,14 @@ HWY_INLINE bool ShadeInOneBlock(BatchShader<Functor>& shader, const TileShadeJob
   return true;
 }
 
-// A triangle within a 16x16 box (not `large_triangle`) whose pixels in the tile (box x0..x1,
-// y0..y1) span several 4x4 blocks, as most of a finely tessellated mesh's do, is covered strip by
-// strip (strip_coverage-inl.h) and its quads packed into batches as they come: no classification
-// and no batch per 4x4 block, each holding a few quads. False, and nothing done, where the edges
-// are not exact in int32 over the strips (then the caller classifies).
+// A triangle within a kStripTriangleSize box whose pixels in the tile (box x0..x1, y0..y1) span
+// several 4x4 blocks, as most of a finely tessellated mesh's do, is covered strip by strip
+// (strip_coverage-inl.h) and its quads packed into batches as they come: no classification and no
+// batch per 4x4 block, each holding a few quads. False, and nothing done, where the edges are not
+// exact in int32 over the strips (then the caller classifies). Up to 32 pixels, not only 16:
+// bench-sphere T 0.96x at 1 thread against 16 (and 1.00x from 32 to 64); larger triangles keep
+// whole batches for their covered blocks.
+constexpr int kStripTriangleSize = 32;
 template <class Functor>
 HWY_INLINE bool ShadeInStrips(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
                               int x0, int y0, int x1, int y1) {
@@ -680,20 +683,22 @@ HWY_INLINE bool ShadeInStrips(BatchShader<Functor>& shader, const TileShadeJob& 
   if (strip_blocks < 2 || !StripEdgesFitInt32(t)) return false;
   const int bx_begin = (x0 - job.tile_x0) / 4, bx_end = (x1 - job.tile_x0) / 4;
   const int by_begin = (y0 - job.tile_y0) / 4, by_end = (y1 - job.tile_y0) / 4;
-  const int bx_last = bx_begin + (bx_end - bx_begin) / strip_blocks * strip_blocks;  // the last strip's
-  // |E| is largest at a corner of the strips' first pixels.
-  for (const EdgeFunction& e : t.edges) {
-    for (const int bx : {bx_begin, bx_last}) {
-      for (const int by : {by_begin, by_end}) {
-        const int64_t value = EvaluateEdge(e, job.tile_x0 + 4 * bx, job.tile_y0 + 4 * by);
-        if (value <= -kStripFirstEdgeLimit || value >= kStripFirstEdgeLimit) return false;
-      }
-    }
+  const int bx_last = bx_begin + (bx_end - bx_begin) / strip_blocks * strip_blocks;  // the last strip's first block
+  // The edge values at the first strip's first pixel, and their extremes over all strips' first
+  // pixels (at a corner of the box they span).
+  int64_t first[3];
+  for (int i = 0; i < 3; ++i) {
+    const EdgeFunction& e = t.edges[i];
+    first[i] = EvaluateEdge(e, job.tile_x0 + 4 * bx_begin, job.tile_y0 + 4 * by_begin);
+    const int64_t across = int64_t{e.a} * 256 * 4 * (bx_last - bx_begin), down = int64_t{e.b} * 256 * 4 * (by_end - by_begin);
+    const int64_t highest = first[i] + std::max<int64_t>(across, 0) + std::max<int64_t>(down, 0);
+    const int64_t lowest = first[i] + std::min<int64_t>(across, 0) + std::min<int64_t>(down, 0);
+    if (lowest <= -kStripFirstEdgeLimit || highest >= kStripFirstEdgeLimit) return false;
   }
   StripQuads s;
   for (int by = by_begin; by <= by_end; ++by) {
     int32_t e0[3];
-    for (int i = 0; i < 3; ++i) e0[i] = static_cast<int32_t>(EvaluateEdge(t.edges[i], job.tile_x0 + 4 * bx_begin, job.tile_y0 + 4 * by));
+    for (int i = 0; i < 3; ++i) e0[i] = static_cast<int32_t>(first[i] + int64_t{t.edges[i].b} * 256 * 4 * (by - by_begin));
     for (int bx = bx_begin; bx <= bx_last; bx += strip_blocks) {
       CoverStrip(t, e0, bx, by, job.tile_w - 4 * bx, job.tile_h - 4 * by, s);
       if (s.count != 0) shader.PackStrip(t, s);
@@ -716,7 +721,8 @@ void RasterizeTile(const TileShadeJob& job) {
     if (x0 > x1 || y0 > y1) continue;
     const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
     if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1) ||
-        (!large_triangle && ShadeInStrips(shader, job, t, x0, y0, x1, y1))) {
+        (t.max_x - t.min_x < kStripTriangleSize && t.max_y - t.min_y < kStripTriangleSize &&
+         ShadeInStrips(shader, job, t, x0, y0, x1, y1))) {
       shader.EndTriangle(t);
       continue;
     }

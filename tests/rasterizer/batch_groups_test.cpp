@@ -35,7 +35,7 @@ TEST_CASE("a functor shading batches in groups draws the frame one shading them 
   // groups), in pairs of the same corners so that a pair's second meets the first's pending quads,
   // then pairs of a few pixels across (covered strip by strip, ShadeInStrips).
   std::uniform_real_distribution<double> small_x(20.0, 180.0), small_y(20.0, 130.0), corner(-1.5, 1.5);
-  std::uniform_real_distribution<double> strip_corner(-7.0, 7.0);
+  std::uniform_real_distribution<double> strip_corner(-14.0, 14.0);
   std::vector<ClipVertex> vertices;
   glm::dvec2 corners[3];
   for (int t = 0; t < 1460; ++t) {

@@ -205,12 +205,12 @@ TEST_CASE("SIMD coverage equals scalar edge evaluation on every Highway target",
 
 TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on every Highway target",
           "[coverage][simd]") {
-  // Within a 16x16 box, over several 4x4 blocks (ShadeInStrips), and across the tiles' and the
+  // Within a 32x32 box, over several 4x4 blocks (ShadeInStrips), and across the tiles' and the
   // image's right and bottom edges (203 x 151: the last tiles are 11 x 23 pixels, so an edge of the
   // image runs between a quad's two columns and two rows).
   const int w = 203, h = 151;
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> centre_x(-8.0, 211.0), centre_y(-8.0, 159.0), corner(-7.9, 7.9);
+  std::uniform_real_distribution<double> centre_x(-8.0, 211.0), centre_y(-8.0, 159.0), corner(-15.9, 15.9);
   std::vector<ClipVertex> triangles;
   for (int i = 0; i < 400; ++i) {
     const double cx = centre_x(rng), cy = centre_y(rng);
@@ -239,7 +239,7 @@ TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on ever
       INFO("target " << TargetName(target) << " triangle " << t << " first mismatch " << first_x << "," << first_y);
       REQUIRE(mismatches == 0);
     }
-    CHECK(covered_pixels > 400 * 10);
+    CHECK(covered_pixels > 400 * 40);
   }
   hwy::SetSupportedTargetsForTest(0);
 }
