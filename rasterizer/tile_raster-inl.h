@@ -271,18 +271,10 @@ class BatchShader {
   HWY_INLINE void BeforeStripDepthTest(const StripQuads& s) {
     const bool carried = packed_.quads != 0 && packed_in_.varyings != nullptr;
     if (!carried && count_ == 0) return;
-    alignas(64) int32_t pixels[16];
-    hn::Store(s.pixels, DI(), pixels);
-    const auto shares_pixel = [&](const Pending& p) {
-      for (size_t i = 0; i < s.count; ++i) {
-        if (SharesQuadPixel(p, static_cast<size_t>(s.offsets[i]), static_cast<uint32_t>(pixels[i]))) return true;
-      }
-      return false;
-    };
-    if (carried && shares_pixel(packed_)) ShadePacked();
+    if (carried && SharesStripPixel(packed_, s)) ShadePacked();
     if constexpr (kGroup > 1) {
       for (size_t i = 0; i < count_; ++i) {
-        if (shares_pixel(pending_[i])) {
+        if (SharesStripPixel(pending_[i], s)) {
           ShadeGroup();
           return;
         }
@@ -458,16 +450,26 @@ class BatchShader {
     return false;
   }
 
-  // Whether p has a pixel of the quad at `quad_offset` whose pixels are bits `quad_pixels`.
-  static HWY_INLINE bool SharesQuadPixel(const Pending& p, size_t quad_offset, uint32_t quad_pixels) {
-    if (p.quads == 0) {
-      const size_t into = quad_offset - p.quad_offset[0];  // wraps when below: then never < 4 * kQuads
-      return into < 4 * kQuads && ((p.lanes >> into) & quad_pixels) != 0;
+  // Whether p has a pixel of one of the strip's covered quads, for all of them at once.
+  static HWY_INLINE bool SharesStripPixel(const Pending& p, const StripQuads& s) {
+    const DU du;
+    const VU offset = hn::BitCast(du, s.offset), pixels = hn::BitCast(du, s.pixels);
+    // Any common bit (Highway's TestBit asks for all of them on AVX2).
+    const auto any_common = [&](VU a, VU b) { return hn::Ne(hn::And(a, b), hn::Zero(du)); };
+    hn::Mask<DU> shared;
+    if (p.quads == 0) {  // lane i of a whole batch is pixel quad_offset[0] + i
+      const VU into = hn::Sub(offset, hn::Set(du, static_cast<uint32_t>(p.quad_offset[0])));  // wraps when below
+      const VU lanes = hn::Set(du, p.lanes) >> hn::Min(into, hn::Set(du, 31));
+      shared = hn::And(hn::Lt(into, hn::Set(du, 4 * kQuads)), any_common(lanes, pixels));
+    } else {
+      shared = hn::FirstN(du, 0);
+      for (size_t q = 0; q < p.quads; ++q) {
+        const VU quad_lanes = hn::Set(du, (p.lanes >> (4 * q)) & 0xFu);
+        shared = hn::Or(shared, hn::And(hn::Eq(offset, hn::Set(du, static_cast<uint32_t>(p.quad_offset[q]))),
+                                        any_common(quad_lanes, pixels)));
+      }
     }
-    for (size_t q = 0; q < p.quads; ++q) {
-      if (p.quad_offset[q] == quad_offset && ((p.lanes >> (4 * q)) & quad_pixels) != 0) return true;
-    }
-    return false;
+    return !hn::AllFalse(du, hn::And(shared, hn::FirstN(du, s.count)));
   }
 
   // `groupable` false: shaded at once, which never shares a pixel with the pending group (the batch,
