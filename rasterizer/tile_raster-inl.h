@@ -1,7 +1,8 @@
 // Tile rasterizer, instantiated per fragment functor and per SIMD target: walks the triangles binned
 // to one tile, classifies 16x16 then 4x4 blocks against the three edges (trivial reject / accept),
-// computes exact per-pixel coverage of partial blocks in SIMD, runs the early depth test, calls the
-// functor on batches of 2x2 quads and writes depth and colour (or a debug view). Never allocates.
+// computes exact per-pixel coverage of partial blocks in SIMD (small triangles: of strips of 4x4
+// blocks, one lane per quad, strip_coverage-inl.h), runs the early depth test, calls the functor on
+// batches of 2x2 quads and writes depth and colour (or a debug view). Never allocates.
 //
 // Functor contract (statically bound, inlined):
 //   struct F {
