@@ -5,9 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include <hwy/targets.h>
-
 #include "rasterizer/triangle_setup.h"
+#include "tests/for_each_target.h"
 #include "tests/rasterizer/raster_test_util.h"
 #include "tests/rasterizer/test_functors.h"
 
@@ -52,6 +51,34 @@ std::vector<ClipVertex> JitteredGrid(double x0, double y0, double size, int n, s
     }
   }
   return v;
+}
+
+// Draws each triangle alone, on every Highway target, and requires its coverage to equal its edge
+// functions evaluated in scalar at every pixel centre; returns how many pixels they cover.
+int CoveredAgainstScalarEdges(const std::vector<ClipVertex>& triangles, int w, int h) {
+  int covered_pixels = 0;
+  ForEachTarget([&] {
+    covered_pixels = 0;
+    for (size_t t = 0; t < triangles.size() / 3; ++t) {
+      std::vector<ClipVertex> one(triangles.begin() + 3 * t, triangles.begin() + 3 * t + 3);
+      const auto counts = CountCoverage(one, w, h, 1);
+      alignas(8) std::byte storage[TriangleSetupBytes(0)];
+      auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
+      const bool any = SetupTriangle(one[0], one[1], one[2], 0, {w, h}, CullMode::kNone, setup);
+      int mismatches = 0, first_x = -1, first_y = -1;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          bool covered = any && x >= setup.min_x && x <= setup.max_x && y >= setup.min_y && y <= setup.max_y;
+          for (int e = 0; e < 3 && covered; ++e) covered = EvaluateEdge(setup.edges[e], x, y) >= 0;
+          covered_pixels += covered;
+          if (counts[y * w + x] != (covered ? 1u : 0u) && mismatches++ == 0) first_x = x, first_y = y;
+        }
+      }
+      INFO("triangle " << t << " first mismatch " << first_x << "," << first_y);
+      REQUIRE(mismatches == 0);
+    }
+  });
+  return covered_pixels;
 }
 
 }  // namespace
@@ -178,29 +205,7 @@ TEST_CASE("SIMD coverage equals scalar edge evaluation on every Highway target",
   for (int i = 0; i < 300; ++i) {
     for (int k = 0; k < 3; ++k) triangles.push_back(ScreenVertex(coord(rng), coord(rng) * 0.75, w, h));
   }
-  const auto targets = RunnableTargets();
-  REQUIRE(!targets.empty());
-  for (int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    for (size_t t = 0; t < triangles.size() / 3; ++t) {
-      std::vector<ClipVertex> one(triangles.begin() + 3 * t, triangles.begin() + 3 * t + 3);
-      const auto counts = CountCoverage(one, w, h, 1);
-      alignas(8) std::byte storage[TriangleSetupBytes(0)];
-      auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
-      const bool any = SetupTriangle(one[0], one[1], one[2], 0, {w, h}, CullMode::kNone, setup);
-      int mismatches = 0, first_x = -1, first_y = -1;
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          bool covered = any && x >= setup.min_x && x <= setup.max_x && y >= setup.min_y && y <= setup.max_y;
-          for (int e = 0; e < 3 && covered; ++e) covered = EvaluateEdge(setup.edges[e], x, y) >= 0;
-          if (counts[y * w + x] != (covered ? 1u : 0u) && mismatches++ == 0) first_x = x, first_y = y;
-        }
-      }
-      INFO("target " << TargetName(target) << " triangle " << t << " first mismatch " << first_x << "," << first_y);
-      REQUIRE(mismatches == 0);
-    }
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  CoveredAgainstScalarEdges(triangles, w, h);
 }
 
 TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on every Highway target",
@@ -216,32 +221,7 @@ TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on ever
     const double cx = centre_x(rng), cy = centre_y(rng);
     for (int k = 0; k < 3; ++k) triangles.push_back(ScreenVertex(cx + corner(rng), cy + corner(rng), w, h));
   }
-  const auto targets = RunnableTargets();
-  REQUIRE(!targets.empty());
-  for (int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    int covered_pixels = 0;
-    for (size_t t = 0; t < triangles.size() / 3; ++t) {
-      std::vector<ClipVertex> one(triangles.begin() + 3 * t, triangles.begin() + 3 * t + 3);
-      const auto counts = CountCoverage(one, w, h, 1);
-      alignas(8) std::byte storage[TriangleSetupBytes(0)];
-      auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
-      const bool any = SetupTriangle(one[0], one[1], one[2], 0, {w, h}, CullMode::kNone, setup);
-      int mismatches = 0, first_x = -1, first_y = -1;
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          bool covered = any && x >= setup.min_x && x <= setup.max_x && y >= setup.min_y && y <= setup.max_y;
-          for (int e = 0; e < 3 && covered; ++e) covered = EvaluateEdge(setup.edges[e], x, y) >= 0;
-          covered_pixels += covered;
-          if (counts[y * w + x] != (covered ? 1u : 0u) && mismatches++ == 0) first_x = x, first_y = y;
-        }
-      }
-      INFO("target " << TargetName(target) << " triangle " << t << " first mismatch " << first_x << "," << first_y);
-      REQUIRE(mismatches == 0);
-    }
-    CHECK(covered_pixels > 400 * 40);
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  CHECK(CoveredAgainstScalarEdges(triangles, w, h) > 400 * 40);
 }
 
 }  // namespace knurl::test
