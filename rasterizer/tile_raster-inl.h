@@ -241,6 +241,13 @@ HWY_INLINE VF DepthAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
   return hn::Min(hn::Max(depth, hn::Zero(df)), hn::Set(df, 1.0f));
 }
 
+// Clip-space w at the lanes, from the triangle's 1/w plane.
+HWY_INLINE VF ClipWAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
+  const DF df;
+  const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), rel_y, hn::MulAdd(hn::Set(df, t.inv_w.dx), rel_x, hn::Set(df, t.inv_w.c)));
+  return hn::Div(hn::Set(df, 1.0f), inv_w);
+}
+
 // Shades batches as they come: full ones at once, the partly covered quads of triangles packed
 // into full batches, and, for functors that take groups, up to kGroupBatches of those at a time
 // (see the header).
@@ -252,35 +259,15 @@ class BatchShader {
   // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: a
   // collected batch with one of its pixels must be written first.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
-    // Only a packed batch carried over from an earlier triangle can hold a pixel of this one.
-    const bool carried = packed_.quads != 0 && packed_in_.varyings != nullptr;
-    if (!carried && count_ == 0) return;
+    if (!HasPending()) return;
     const uint32_t cover_lanes = LaneBits(cover);
-    if (carried && SharesPixel(packed_, pixel_offset, cover_lanes)) ShadePacked();
-    if constexpr (kGroup > 1) {
-      for (size_t i = 0; i < count_; ++i) {
-        if (SharesPixel(pending_[i], pixel_offset, cover_lanes)) {
-          ShadeGroup();
-          return;
-        }
-      }
-    }
+    WriteSharing([&](const Pending& p) { return SharesPixel(p, pixel_offset, cover_lanes); });
   }
 
-  // The same for a strip's covered quads: they may share pixels only with batches of earlier
-  // triangles.
+  // The same for a strip's covered quads.
   HWY_INLINE void BeforeStripDepthTest(const StripQuads& s) {
-    const bool carried = packed_.quads != 0 && packed_in_.varyings != nullptr;
-    if (!carried && count_ == 0) return;
-    if (carried && SharesStripPixel(packed_, s)) ShadePacked();
-    if constexpr (kGroup > 1) {
-      for (size_t i = 0; i < count_; ++i) {
-        if (SharesStripPixel(pending_[i], s)) {
-          ShadeGroup();
-          return;
-        }
-      }
-    }
+    if (!HasPending()) return;
+    WriteSharing([&](const Pending& p) { return SharesStripPixel(p, s); });
   }
 
   // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group
@@ -356,9 +343,7 @@ class BatchShader {
         in.depth = DepthAt(t, in.rel_x, in.rel_y);
         const VF old_depth = StripOldDepth(s, taken, first, count, offset);
         in.active = early_depth ? hn::And(cover, hn::Lt(in.depth, old_depth)) : cover;
-        const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), in.rel_y,
-                                    hn::MulAdd(hn::Set(df, t.inv_w.dx), in.rel_x, hn::Set(df, t.inv_w.c)));
-        in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
+        in.w = ClipWAt(t, in.rel_x, in.rel_y);
         const auto take = [&](VF packed, VF source_lanes) { return hn::IfThenElse(into, source_lanes, packed); };
         packed_in_.x = take(packed_in_.x, hn::Add(x, to_centre_x)), packed_in_.y = take(packed_in_.y, hn::Add(y, to_centre_y));
         packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
@@ -427,6 +412,26 @@ class BatchShader {
     size_t quads;
     size_t quad_offset[kQuads];
   };
+
+  // Whether anything collected could hold a pixel of the triangle being rasterized: only a packed
+  // batch carried over from an earlier triangle, or the group.
+  HWY_INLINE bool CarriesPacked() const { return packed_.quads != 0 && packed_in_.varyings != nullptr; }
+  HWY_INLINE bool HasPending() const { return CarriesPacked() || count_ != 0; }
+
+  // Shades and writes the carried packed batch, then the group, if `shares(pending)` says it holds
+  // a pixel the next batch covers.
+  template <class Shares>
+  HWY_INLINE void WriteSharing(const Shares& shares) {
+    if (CarriesPacked() && shares(packed_)) ShadePacked();
+    if constexpr (kGroup > 1) {
+      for (size_t i = 0; i < count_; ++i) {
+        if (shares(pending_[i])) {
+          ShadeGroup();
+          return;
+        }
+      }
+    }
+  }
 
   static HWY_INLINE uint32_t LaneBits(MF mask) {
     uint8_t bits[8] = {};
@@ -625,14 +630,12 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
       active = hn::And(active, hn::Lt(depth, old_depth));  // early depth, GL_LESS
       if (hn::AllFalse(df, active)) continue;
     }
-    const VF inv_w = hn::MulAdd(hn::Set(df, t.inv_w.dy), rel_y,
-                                hn::MulAdd(hn::Set(df, t.inv_w.dx), rel_x, hn::Set(df, t.inv_w.c)));
     Fragments& in = shader.NextFragments();
     in.rel_x = rel_x, in.rel_y = rel_y;
     in.x = hn::Add(hn::Set(df, static_cast<float>(px) + 0.5f), lane_x);
     in.y = hn::Add(hn::Set(df, static_cast<float>(py) + 0.5f), lane_y);
     in.depth = depth;
-    in.w = hn::Div(hn::Set(df, 1.0f), inv_w);
+    in.w = ClipWAt(t, rel_x, rel_y);
     in.active = active;
     in.planes = t.VaryingPlanes();
 
