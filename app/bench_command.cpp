@@ -36,14 +36,16 @@ Command AddBenchCommand(CLI::App& app) {
     Renderer renderer(options->threads);
     const Encoding8 encoding = scene.linear_output ? Encoding8::kLinear : Encoding8::kSrgb;
     Rgba8Image pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-    const auto resolve = [&](int tile, const float* color, const float*, bool untouched) {
-      ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data(), untouched);
+    const auto resolve = [&](int tile, const FinishedTile& finished) {
+      ResolveFinishedTile(finished, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data());
     };
+    // Linear output is kept as RGBA8 in the tiles, as llvmpipe keeps its GL_RGBA8 render target.
+    const Renderer::TileColor tile_color = Renderer::TileColorFor(encoding);
     FrameStats stats;
     std::vector<double> times;
     for (int i = 0; i < 1 + *warmup + *frames; ++i) {
       const auto start = std::chrono::steady_clock::now();
-      stats = scene_renderer.Render(renderer, frame, 0, resolve);
+      stats = scene_renderer.Render(renderer, frame, 0, resolve, tile_color);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       if (i > *warmup) times.push_back(ms);
     }

@@ -35,13 +35,13 @@ void BM_DisplacementSphere(benchmark::State& state) {
   FrameBuffer frame(scene_renderer.Width(), scene_renderer.Height());
   Renderer renderer(threads);
   std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
-    ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), Encoding8::kLinear,
-                     pixels.data(), untouched);
+  const Renderer::TileDone resolve = [&](int tile, const FinishedTile& finished) {
+    ResolveFinishedTile(finished, frame.TileRectOf(tile), frame.Width(), Encoding8::kLinear, pixels.data());
   };
-  FrameStats stats = scene_renderer.Render(renderer, frame, 0, resolve);  // warm-up
+  const Renderer::TileColor tile_color = Renderer::TileColor::kLinearRgba8;  // as knurl bench
+  FrameStats stats = scene_renderer.Render(renderer, frame, 0, resolve, tile_color);  // warm-up
   for (auto _ : state) {
-    stats = scene_renderer.Render(renderer, frame, 0, resolve);
+    stats = scene_renderer.Render(renderer, frame, 0, resolve, tile_color);
     benchmark::DoNotOptimize(pixels.data());
   }
   const double micro = static_cast<double>(stats.submitted_triangles);

@@ -40,12 +40,13 @@ void BM_TechniqueFrame(benchmark::State& state, const std::string& scene_name,
   Renderer renderer(threads);
   const Encoding8 encoding = scene.linear_output ? Encoding8::kLinear : Encoding8::kSrgb;
   std::vector<uint8_t> pixels(static_cast<size_t>(frame.Width()) * frame.Height() * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
-    ResolveTileRgba8(color, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data(), untouched);
+  const Renderer::TileDone resolve = [&](int tile, const FinishedTile& finished) {
+    ResolveFinishedTile(finished, frame.TileRectOf(tile), frame.Width(), encoding, pixels.data());
   };
-  scene_renderer.Render(renderer, frame, 0, resolve);  // warm-up: binner storage, caches
+  const Renderer::TileColor tile_color = Renderer::TileColorFor(encoding);  // as knurl bench
+  scene_renderer.Render(renderer, frame, 0, resolve, tile_color);  // warm-up: binner storage, caches
   for (auto _ : state) {
-    scene_renderer.Render(renderer, frame, 0, resolve);
+    scene_renderer.Render(renderer, frame, 0, resolve, tile_color);
     benchmark::DoNotOptimize(pixels.data());
   }
   const uint8_t clear[4] = {ToUnorm8(scene.clear_color.r), ToUnorm8(scene.clear_color.g),

@@ -204,13 +204,14 @@ void BM_FillFullScreen(benchmark::State& state) {
   FrameBuffer frame(kWidth, kHeight);
   Renderer renderer(threads);
   Rgba8Image pixels(static_cast<size_t>(kWidth) * kHeight * 4);
-  const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
-    ResolveTileRgba8(color, frame.TileRectOf(tile), kWidth, Encoding8::kLinear, pixels.data(), untouched);
+  const Renderer::TileDone resolve = [&](int tile, const FinishedTile& finished) {
+    ResolveFinishedTile(finished, frame.TileRectOf(tile), kWidth, Encoding8::kLinear, pixels.data());
   };
   const glm::vec4 clear(0.05f, 0.07f, 0.12f, 1.0f);
-  renderer.RenderFrame(frame, clear, {&draw, 1}, OutputChannel::kColor, resolve);  // warm-up
+  const auto tile_color = Renderer::TileColor::kLinearRgba8;  // as knurl bench
+  renderer.RenderFrame(frame, clear, {&draw, 1}, OutputChannel::kColor, resolve, tile_color);  // warm-up
   for (auto _ : state) {
-    renderer.RenderFrame(frame, clear, {&draw, 1}, OutputChannel::kColor, resolve);
+    renderer.RenderFrame(frame, clear, {&draw, 1}, OutputChannel::kColor, resolve, tile_color);
     benchmark::DoNotOptimize(pixels.data());
   }
   state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(layers) * kWidth * kHeight,

@@ -40,23 +40,28 @@ struct ChunkRef {
 
 }  // namespace
 
-// A tile's colour and depth, for frames resolved tile by tile: stays in the core's L2. It remembers
-// the clear it holds while no triangle has touched it since, so the empty tiles of a frame (most of
-// them, around a small object) are not cleared again.
+// A tile's colour (float planes, or RGBA8 words) and depth, for frames resolved tile by tile: stays
+// in the core's L2. It remembers the clear it holds while no triangle has touched it since, so the
+// empty tiles of a frame (most of them, around a small object) are not cleared again.
 struct ScratchTile {
   ScratchTile()
-      : color(hwy::AllocateAligned<float>(4 * kPixelsPerTile)), depth(hwy::AllocateAligned<float>(kPixelsPerTile)) {}
+      : color(hwy::AllocateAligned<float>(4 * kPixelsPerTile)),
+        rgba8(hwy::AllocateAligned<uint32_t>(kPixelsPerTile)),
+        depth(hwy::AllocateAligned<float>(kPixelsPerTile)) {}
   // A flat clear is the same in every tile; a gradient only in tiles of the same rows and frame.
-  bool Holds(const ClearColor& clear, int tile_y0, int frame_height) const {
-    return holds_clear && clear.top == held.top && clear.bottom == held.bottom &&
+  bool Holds(const ClearColor& clear, Renderer::TileColor format, int tile_y0, int frame_height) const {
+    return holds_clear && format == held_format && clear.top == held.top && clear.bottom == held.bottom &&
            (clear.top == clear.bottom || (tile_y0 == held_y0 && frame_height == held_height));
   }
-  void Remember(const ClearColor& clear, int tile_y0, int frame_height) {
-    holds_clear = true, held = clear, held_y0 = tile_y0, held_height = frame_height;
+  void Remember(const ClearColor& clear, Renderer::TileColor format, int tile_y0, int frame_height) {
+    holds_clear = true, held = clear, held_format = format, held_y0 = tile_y0, held_height = frame_height;
   }
-  hwy::AlignedFreeUniquePtr<float[]> color, depth;
+  hwy::AlignedFreeUniquePtr<float[]> color;
+  hwy::AlignedFreeUniquePtr<uint32_t[]> rgba8;
+  hwy::AlignedFreeUniquePtr<float[]> depth;
   bool holds_clear = false;
   ClearColor held{glm::vec4(0.0f)};
+  Renderer::TileColor held_format = Renderer::TileColor::kFloatPlanes;
   int held_y0 = 0, held_height = 0;
 };
 
@@ -83,7 +88,7 @@ Renderer::~Renderer() = default;
 
 FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                                  std::span<const DrawCommand> draws, OutputChannel output,
-                                 const TileDone& tile_done) {
+                                 const TileDone& tile_done, TileColor tile_color) {
   FrameStats stats;
   for (const DrawCommand& draw : draws) {
     if (draw.geometry->VaryingCount() > kMaxVaryings) {
@@ -110,6 +115,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
     const size_t binner_count = std::min(wave_count, size_t{2}) * wave_size;
     while (impl_->binners.size() < binner_count) impl_->binners.push_back(std::make_unique<Binner>());
     const bool use_scratch = tile_done && wave_count == 1;
+    const TileColor scratch_color = use_scratch ? tile_color : TileColor::kFloatPlanes;
     if (!use_scratch) target.EnsureStorage();
 
     auto binner_of = [&](size_t wave, size_t i) -> Binner& {
@@ -141,10 +147,15 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       if (scratch) {
         job.color = scratch->color.get();
         job.depth = scratch->depth.get();
-        if (!scratch->Holds(clear, tile_y0, target.Height())) {
-          ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
+        if (scratch_color == TileColor::kLinearRgba8) job.rgba8 = scratch->rgba8.get();
+        if (!scratch->Holds(clear, scratch_color, tile_y0, target.Height())) {
+          if (job.rgba8) {
+            ClearTileRgba8(job.rgba8, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
+          } else {
+            ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
+          }
         }
-        scratch->Remember(clear, tile_y0, target.Height());
+        scratch->Remember(clear, scratch_color, tile_y0, target.Height());
       } else {
         job.color = target.TileColor(tile);
         job.depth = target.TileDepth(tile);
@@ -168,7 +179,17 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
         job.state = draw.state;
         draw.shade(job);
       }
-      if (last == chunks.size() && tile_done) tile_done(tile, job.color, job.depth, scratch && scratch->holds_clear);
+      if (last == chunks.size() && tile_done) {
+        FinishedTile finished;
+        if (job.rgba8) {
+          finished.rgba8 = job.rgba8;
+        } else {
+          finished.color = job.color;
+        }
+        finished.depth = job.depth;
+        finished.untouched = scratch && scratch->holds_clear;
+        tile_done(tile, finished);
+      }
     };
 
     // Step s bins wave s while the tiles shade wave s - 1: one parallel loop over both, so a

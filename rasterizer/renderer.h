@@ -36,6 +36,7 @@ struct TileShadeJob {
   const uint32_t* triangles;   // offsets into arena, in submission order
   size_t triangle_count;
   float* color;                // 4 planes of kPixelsPerTile floats, swizzled (frame_buffer.h)
+  uint32_t* rgba8 = nullptr;   // set: the colour is kept here instead, as linear RGBA8 words (same order)
   float* depth;
   int tile_x0, tile_y0;        // pixel origin of the tile
   int tile_w, tile_h;          // pixels of the tile inside the viewport
@@ -77,10 +78,20 @@ class Renderer {
   int Threads() const { return threads_; }
 
   // Called for each tile right after its last draw, on the thread that rendered it, with the
-  // tile's colour planes and depth (frame_buffer.h layout): to resolve it while it is in cache.
-  // `untouched`: no triangle reached the tile, so it holds the frame's clear (each row one colour,
-  // ResolveTileRgba8's fast path); false whenever that is not known.
-  using TileDone = std::function<void(int tile, const float* color, const float* depth, bool untouched)>;
+  // tile's colour and depth (tile_resolve.h): to resolve it while it is in cache. `untouched` is
+  // false whenever that is not known.
+  using TileDone = std::function<void(int tile, const FinishedTile& finished)>;
+
+  // How tiles keep their colour while a frame with tile_done renders. kLinearRgba8: as linear
+  // UNORM8 words, each batch quantised as it is written (what ResolveTileRgba8 gives the float tile
+  // with Encoding8::kLinear, byte for byte, as nothing blends): a quarter of the bytes to clear,
+  // write and resolve. Only frames in scratch tiles (one wave) do so; others hand float planes over.
+  enum class TileColor { kFloatPlanes, kLinearRgba8 };
+  // The tile colour for 8-bit output in `encoding`: RGBA8 for linear, float planes for sRGB (encoded
+  // per channel at the resolve).
+  static TileColor TileColorFor(Encoding8 encoding) {
+    return encoding == Encoding8::kLinear ? TileColor::kLinearRgba8 : TileColor::kFloatPlanes;
+  }
 
   // Clears `target` to `clear` / depth 1 and renders `draws` in order. With `tile_done`, a
   // frame that fits one wave renders each tile in a per-thread scratch tile and hands it over
@@ -88,7 +99,8 @@ class Renderer {
   // tiles live in `target`.
   FrameStats RenderFrame(FrameBuffer& target, const ClearColor& clear,
                          std::span<const DrawCommand> draws,
-                         OutputChannel output = OutputChannel::kColor, const TileDone& tile_done = {});
+                         OutputChannel output = OutputChannel::kColor, const TileDone& tile_done = {},
+                         TileColor tile_color = TileColor::kFloatPlanes);
 
  private:
   struct Impl;

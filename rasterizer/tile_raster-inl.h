@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 
 #include <hwy/highway.h>
 
@@ -41,6 +42,7 @@
 #include "rasterizer/renderer.h"
 #include "rasterizer/strip_coverage-inl.h"
 #include "rasterizer/triangle_setup.h"
+#include "rasterizer/unorm8_words-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
@@ -137,6 +139,8 @@ struct BatchWrite {
   MF write;
   VF depth;
   VF channels[4];
+  // The channels as the tile's RGBA8 words (TileShadeJob::rgba8).
+  HWY_INLINE VU Words() const { return Rgba8Words(DF(), channels[0], channels[1], channels[2], channels[3]); }
 };
 
 template <class Functor>
@@ -171,7 +175,7 @@ HWY_INLINE BatchWrite ResultOf(const TileShadeJob& job, const Fragments& in, con
 // where the four colour planes' and the depth's masked stores were two fifths of bench-wall T's
 // tile raster (perf, Zen 3): below AVX-512 the other lanes are read and stored back unchanged.
 template <class D>
-HWY_INLINE void StoreToTile(hn::Vec<D> v, hn::Mask<D> mask, D d, float* HWY_RESTRICT p) {
+HWY_INLINE void StoreToTile(hn::Vec<D> v, hn::Mask<D> mask, D d, hn::TFromD<D>* HWY_RESTRICT p) {
 #if HWY_ARCH_X86 && HWY_TARGET > HWY_AVX3
   hn::StoreU(hn::IfThenElse(mask, v, hn::LoadU(d, p)), d, p);
 #else
@@ -188,6 +192,10 @@ HWY_INLINE void WriteBatch(const TileShadeJob& job, const Fragments& in, const F
   if (hn::AllFalse(df, w.write)) return;
   if (job.state.depth_write) StoreToTile(w.depth, w.write, df, job.depth + pixel_offset);
   if (!job.state.color_write) return;
+  if (job.rgba8) {
+    StoreToTile(w.Words(), hn::RebindMask(DU(), w.write), DU(), job.rgba8 + pixel_offset);
+    return;
+  }
   for (int c = 0; c < 4; ++c) {
     float* ptr = job.color + static_cast<size_t>(c) * kPixelsPerTile + pixel_offset;
     StoreToTile(w.channels[c], w.write, df, ptr);
@@ -208,17 +216,20 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   // masked store of no lane writes nothing), instead of through a store and reloads.
   const __mmask8 quad_mask[4] = {static_cast<__mmask8>(bits[0] & 0xFu), static_cast<__mmask8>(bits[0] >> 4),
                                  static_cast<__mmask8>(bits[1] & 0xFu), static_cast<__mmask8>(bits[1] >> 4)};
-  const auto store = [&](VF v, float* base) {
-    _mm_mask_storeu_ps(base + quad_offset[0], quad_mask[0], _mm512_castps512_ps128(v.raw));
-    if (quads > 1) _mm_mask_storeu_ps(base + quad_offset[1], quad_mask[1], _mm512_extractf32x4_ps(v.raw, 1));
-    if (quads > 2) _mm_mask_storeu_ps(base + quad_offset[2], quad_mask[2], _mm512_extractf32x4_ps(v.raw, 2));
-    if (quads > 3) _mm_mask_storeu_ps(base + quad_offset[3], quad_mask[3], _mm512_extractf32x4_ps(v.raw, 3));
+  const auto store = [&](auto lanes, auto* base) {  // float or word lanes
+    const __m512 v = hn::BitCast(df, lanes).raw;
+    _mm_mask_storeu_ps(base + quad_offset[0], quad_mask[0], _mm512_castps512_ps128(v));
+    if (quads > 1) _mm_mask_storeu_ps(base + quad_offset[1], quad_mask[1], _mm512_extractf32x4_ps(v, 1));
+    if (quads > 2) _mm_mask_storeu_ps(base + quad_offset[2], quad_mask[2], _mm512_extractf32x4_ps(v, 2));
+    if (quads > 3) _mm_mask_storeu_ps(base + quad_offset[3], quad_mask[3], _mm512_extractf32x4_ps(v, 3));
   };
 #else
-  const hn::CappedTag<float, 4> dq;
-  alignas(64) float lanes[hn::MaxLanes(DF())];
-  const auto store = [&](VF v, float* base) {
-    hn::Store(v, df, lanes);
+  const auto store = [&](auto v, auto* base) {  // float or word lanes
+    using T = std::remove_pointer_t<decltype(base)>;
+    const hn::Rebind<T, DF> d;
+    const hn::CappedTag<T, 4> dq;
+    alignas(64) T lanes[hn::MaxLanes(DF())];
+    hn::Store(v, d, lanes);
     for (size_t q = 0; q < quads; ++q) {
       const uint8_t quad_bits = static_cast<uint8_t>((bits[q / 2] >> (4 * (q % 2))) & 0xFu);
       if (quad_bits == 0) continue;
@@ -228,6 +239,10 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
 #endif
   if (job.state.depth_write) store(w.depth, job.depth);
   if (!job.state.color_write) return;
+  if (job.rgba8) {
+    store(w.Words(), job.rgba8);
+    return;
+  }
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 

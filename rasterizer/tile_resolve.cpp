@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "rasterizer/tile_resolve.cpp"
@@ -9,29 +10,30 @@
 #include <hwy/highway.h>
 
 #include "rasterizer/frame_buffer.h"
-#include "rasterizer/in_range_conversion-inl.h"
+#include "rasterizer/unorm8_words-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Linear float -> UNORM8 as OpenGL stores to GL_RGBA8: clamp to [0, 1] (NaN -> 0), round to nearest.
-template <class D>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> ToUnorm8(D d, hn::Vec<D> v) {
-  const auto clamped = hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(d)), v), hn::Set(d, 1.0f));
-  return hn::BitCast(hn::RebindToUnsigned<D>(), TruncateInRange(d, hn::MulAdd(clamped, hn::Set(d, 255.0f), hn::Set(d, 0.5f))));
-}
-
-// The RGBA8 words of the Lanes(d) pixels at swizzled offset `offset` of the tile's four planes.
-template <class D>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> Rgba8Words(D d, const float* HWY_RESTRICT color, size_t offset) {
-  const auto r = ToUnorm8(d, hn::Load(d, color + offset));
-  const auto g = ToUnorm8(d, hn::Load(d, color + kPixelsPerTile + offset));
-  const auto b = ToUnorm8(d, hn::Load(d, color + 2 * kPixelsPerTile + offset));
-  const auto a = ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset));
-  return hn::Or(hn::Or(r, hn::ShiftLeft<8>(g)), hn::Or(hn::ShiftLeft<16>(b), hn::ShiftLeft<24>(a)));
-}
+// A tile's RGBA8 words, Lanes(d) at a time from swizzled offset `offset`: converted from its four float
+// planes, or loaded from a tile that holds words already.
+struct PlaneWords {
+  const float* HWY_RESTRICT color;
+  template <class D>
+  HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> operator()(D d, size_t offset) const {
+    return Rgba8Words(d, hn::Load(d, color + offset), hn::Load(d, color + kPixelsPerTile + offset),
+                      hn::Load(d, color + 2 * kPixelsPerTile + offset), hn::Load(d, color + 3 * kPixelsPerTile + offset));
+  }
+};
+struct StoredWords {
+  const uint32_t* HWY_RESTRICT words;
+  template <class D>
+  HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> operator()(D, size_t offset) const {
+    return hn::Load(hn::RebindToUnsigned<D>(), words + offset);
+  }
+};
 
 // Where pixel (x, y) of the tile lies in the image, for the streamed resolves below.
 HWY_INLINE uint8_t* ImageAt(uint8_t* HWY_RESTRICT rgba, const TileRect& rect, size_t row_bytes, int x, int y) {
@@ -40,8 +42,9 @@ HWY_INLINE uint8_t* ImageAt(uint8_t* HWY_RESTRICT rgba, const TileRect& rect, si
 
 #if HWY_TARGET <= HWY_AVX3
 // The 16 pixels of 4x4 block (bx, by) as RGBA8 words, row by row (lanes 4y .. 4y + 3: row y).
-HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
-  const auto word = Rgba8Words(hn::Full512<float>(), color, static_cast<size_t>(SwizzledPixelOffset(bx, by)));
+template <class Words>
+HWY_INLINE __m512i BlockRows(const Words& words, int bx, int by) {
+  const auto word = words(hn::Full512<float>(), static_cast<size_t>(SwizzledPixelOffset(bx, by)));
   const __m512i quad_to_row = _mm512_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7, 8, 9, 12, 13, 10, 11, 14, 15);
   return _mm512_permutexvar_epi32(quad_to_row, word.raw);
 }
@@ -51,14 +54,15 @@ HWY_INLINE __m512i BlockRows(const float* HWY_RESTRICT color, int bx, int by) {
 // for uniform rows, each row's first pixel repeated over its four lines. Whole lines written around
 // the cache: the image is not read first (no read-for-ownership) and does not evict the tiles
 // being shaded.
-void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
+template <class Words>
+void ResolveWholeTileRowsStreamed(const Words& words, const TileRect& rect, size_t row_bytes,
                                   uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   const auto stream = [&](int y, int x, __m512i pixels) {
     _mm512_stream_si512(reinterpret_cast<__m512i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
   };
   for (int by = 0; by < rect.height; by += 4) {
     if (uniform_rows) {
-      const __m512i rows = BlockRows(color, 0, by);
+      const __m512i rows = BlockRows(words, 0, by);
       for (int y = 0; y < 4 && by + y < rect.height; ++y) {
         const __m512i row = _mm512_permutexvar_epi32(_mm512_set1_epi32(4 * y), rows);
         for (int x = 0; x < kTileSize; x += 16) stream(by + y, x, row);
@@ -66,8 +70,8 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
       continue;
     }
     for (int bx = 0; bx < kTileSize; bx += 16) {
-      const __m512i rows[4] = {BlockRows(color, bx, by), BlockRows(color, bx + 4, by), BlockRows(color, bx + 8, by),
-                               BlockRows(color, bx + 12, by)};
+      const __m512i rows[4] = {BlockRows(words, bx, by), BlockRows(words, bx + 4, by), BlockRows(words, bx + 8, by),
+                               BlockRows(words, bx + 12, by)};
       // Image row y of these 16 pixels: the y-th 128-bit row of blocks 0, 1, 2, 3.
       const __m512i low01 = _mm512_shuffle_i32x4(rows[0], rows[1], _MM_SHUFFLE(1, 0, 1, 0));
       const __m512i low23 = _mm512_shuffle_i32x4(rows[2], rows[3], _MM_SHUFFLE(1, 0, 1, 0));
@@ -84,14 +88,16 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
 }
 #elif HWY_TARGET == HWY_AVX2
 // Rows 2h and 2h + 1 of 4x4 block (bx, by) as RGBA8 words: the first row in the low 128 bits.
-HWY_INLINE __m256i BlockRowPair(const float* HWY_RESTRICT color, int bx, int by, int h) {
-  const auto word = Rgba8Words(hn::Full256<float>(), color, static_cast<size_t>(SwizzledPixelOffset(bx, by) + 8 * h));
+template <class Words>
+HWY_INLINE __m256i BlockRowPair(const Words& words, int bx, int by, int h) {
+  const auto word = words(hn::Full256<float>(), static_cast<size_t>(SwizzledPixelOffset(bx, by) + 8 * h));
   return _mm256_permutevar8x32_epi32(word.raw, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
 }
 
 // The AVX2 form of the above: a 64-byte image line is two 32-byte streaming stores (the core's
 // write-combining buffer joins them, so the line is still not read first).
-void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRect& rect, size_t row_bytes,
+template <class Words>
+void ResolveWholeTileRowsStreamed(const Words& words, const TileRect& rect, size_t row_bytes,
                                   uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   const auto stream = [&](int y, int x, __m256i pixels) {
     _mm256_stream_si256(reinterpret_cast<__m256i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
@@ -99,7 +105,7 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
   for (int by = 0; by < rect.height; by += 4) {
     if (uniform_rows) {
       for (int y = 0; y < 4 && by + y < rect.height; ++y) {
-        const __m256i pair = BlockRowPair(color, 0, by, y / 2);
+        const __m256i pair = BlockRowPair(words, 0, by, y / 2);
         const __m256i row = _mm256_permutevar8x32_epi32(pair, _mm256_set1_epi32(4 * (y % 2)));
         for (int x = 0; x < kTileSize; x += 8) stream(by + y, x, row);
       }
@@ -107,8 +113,8 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
     }
     for (int bx = 0; bx < kTileSize; bx += 16) {
       for (int h = 0; h < 2; ++h) {
-        const __m256i pairs[4] = {BlockRowPair(color, bx, by, h), BlockRowPair(color, bx + 4, by, h),
-                                  BlockRowPair(color, bx + 8, by, h), BlockRowPair(color, bx + 12, by, h)};
+        const __m256i pairs[4] = {BlockRowPair(words, bx, by, h), BlockRowPair(words, bx + 4, by, h),
+                                  BlockRowPair(words, bx + 8, by, h), BlockRowPair(words, bx + 12, by, h)};
         // The first row of each block's pair in its low 128 bits, the second in its high.
         const int y = by + 2 * h;
         if (y < rect.height) {
@@ -127,8 +133,9 @@ void ResolveWholeTileRowsStreamed(const float* HWY_RESTRICT color, const TileRec
 #endif
 
 // `uniform_rows`: only the first column of 4x4 blocks is converted, the rows' first pixels repeated.
-void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, int image_width,
-                       uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+template <class Words>
+void ResolveTileWords(const Words& words, const TileRect& rect, int image_width, uint8_t* HWY_RESTRICT rgba,
+                      bool uniform_rows) {
   const hn::CappedTag<float, 16> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const size_t n = hn::Lanes(d);
@@ -136,7 +143,7 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
 #if HWY_TARGET <= HWY_AVX3 || HWY_TARGET == HWY_AVX2
   const uintptr_t first_row = reinterpret_cast<uintptr_t>(rgba + static_cast<size_t>(rect.y0) * row_bytes) + rect.x0 * 4u;
   if (rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
-    ResolveWholeTileRowsStreamed(color, rect, row_bytes, rgba, uniform_rows);
+    ResolveWholeTileRowsStreamed(words, rect, row_bytes, rgba, uniform_rows);
     return;
   }
 #endif
@@ -145,7 +152,7 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   for (int by = 0; by < rect.height; by += 4) {
     for (int bx = 0; bx < converted_width; bx += 4) {
       const int offset = SwizzledPixelOffset(bx, by);
-      for (size_t i = 0; i < 16; i += n) hn::Store(Rgba8Words(d, color, offset + i), du, packed + i);
+      for (size_t i = 0; i < 16; i += n) hn::Store(words(d, offset + i), du, packed + i);
       // Quad-major lanes to rows: row y of the block holds lanes of quads (0|1) or (2|3).
       for (int y = 0; y < 4 && by + y < rect.height; ++y) {
         uint8_t* row = rgba + static_cast<size_t>(rect.y0 + by + y) * row_bytes + static_cast<size_t>(rect.x0 + bx) * 4;
@@ -166,6 +173,15 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
   }
 }
 
+void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, int image_width,
+                       uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+  ResolveTileWords(PlaneWords{color}, rect, image_width, rgba, uniform_rows);
+}
+void ResolveTileStoredWords(const uint32_t* HWY_RESTRICT words, const TileRect& rect, int image_width,
+                            uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+  ResolveTileWords(StoredWords{words}, rect, image_width, rgba, uniform_rows);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace knurl
 HWY_AFTER_NAMESPACE();
@@ -173,6 +189,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace knurl {
 HWY_EXPORT(ResolveTileLinear);
+HWY_EXPORT(ResolveTileStoredWords);
 
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
                       uint8_t* rgba, bool uniform_rows) {
@@ -195,6 +212,16 @@ void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_w
       p[3] = ToUnorm8(tile_color[3 * kPixelsPerTile + o]);
     }
   }
+}
+
+void ResolveFinishedTile(const FinishedTile& tile, const TileRect& rect, int image_width, Encoding8 encoding,
+                         uint8_t* rgba) {
+  if (!tile.rgba8) {
+    ResolveTileRgba8(tile.color, rect, image_width, encoding, rgba, tile.untouched);
+    return;
+  }
+  if (encoding != Encoding8::kLinear) throw std::invalid_argument("an RGBA8 tile holds linear colour only");
+  HWY_DYNAMIC_DISPATCH(ResolveTileStoredWords)(tile.rgba8, rect, image_width, rgba, tile.untouched);
 }
 
 }  // namespace knurl

@@ -1,5 +1,5 @@
-// Tile resolve: one tile's swizzled float colour to RGBA8 rows of the output image, in SIMD.
-// Called by the renderer right after a tile's last draw, while the tile is in cache.
+// Tile resolve: one tile's swizzled colour (float planes, or RGBA8 words already quantised) to RGBA8
+// rows of the output image, in SIMD. Called right after a tile's last draw, while it is in cache.
 #pragma once
 
 #include <cstddef>
@@ -25,6 +25,22 @@ struct TileRect {
 // (Rgba8Image).
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
                       uint8_t* rgba, bool uniform_rows = false);
+
+// A finished tile as Renderer::RenderFrame hands it to its tile_done: the colour either as the four
+// float planes (`color`) or as linear RGBA8 words, R in the low byte (`rgba8`, when the caller asked
+// for them and the frame rendered in scratch tiles), both swizzled (frame_buffer.h); the depth; and
+// `untouched`: no triangle reached the tile, so it holds the frame's clear (each row one colour).
+struct FinishedTile {
+  const float* color = nullptr;
+  const uint32_t* rgba8 = nullptr;
+  const float* depth = nullptr;
+  bool untouched = false;
+};
+
+// ResolveTileRgba8 of whichever colour the tile holds. RGBA8 words are linear already: `encoding`
+// must then be kLinear (std::invalid_argument otherwise).
+void ResolveFinishedTile(const FinishedTile& tile, const TileRect& rect, int image_width, Encoding8 encoding,
+                         uint8_t* rgba);
 
 // An RGBA8 image on 64-byte lines: every tile row starts on a line when the width is a multiple
 // of 16 pixels (1920 is).

@@ -297,6 +297,10 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
   functor(in, out);
   const BatchWrite w = ResultOf<Functor>(job, in, out, in.depth);
   if (!job.state.color_write) return;
+  if (job.rgba8) {
+    hn::ScatterIndex(w.Words(), DU(), job.rgba8, pixel);
+    return;
+  }
   for (int c = 0; c < 4; ++c) hn::ScatterIndex(w.channels[c], df, job.color + static_cast<size_t>(c) * kPixelsPerTile, pixel);
 }
 

@@ -248,7 +248,7 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
 }
 
 FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int frame,
-                                 const Renderer::TileDone& tile_done) {
+                                 const Renderer::TileDone& tile_done, Renderer::TileColor tile_color) {
   for (const auto& draw : objects_) {
     if (draw->params.lighting_space == LightingSpace::kTangentPerVertex) {
       WriteTangentLighting(draw->vertices, scene_.light, EyeAt(frame), draw->tangent_lit);
@@ -277,7 +277,7 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
   const ClearColor clear = settings_.output == OutputChannel::kColor && scene_.clear_color_top
                                ? ClearColor(*scene_.clear_color_top, scene_.clear_color)
                                : ClearColor(scene_.clear_color);
-  return renderer.RenderFrame(target, clear, commands, settings_.output, tile_done);
+  return renderer.RenderFrame(target, clear, commands, settings_.output, tile_done, tile_color);
 }
 
 }  // namespace knurl

@@ -41,10 +41,10 @@ class SceneRenderer {
   int Width() const { return width_; }
   int Height() const { return height_; }
 
-  // Renders animation frame `frame` (turntable angle; 0 = the scene's camera). `tile_done` as in
-  // Renderer::RenderFrame.
-  FrameStats Render(Renderer& renderer, FrameBuffer& target, int frame = 0,
-                    const Renderer::TileDone& tile_done = {});
+  // Renders animation frame `frame` (turntable angle; 0 = the scene's camera). `tile_done` and
+  // `tile_color` as in Renderer::RenderFrame.
+  FrameStats Render(Renderer& renderer, FrameBuffer& target, int frame = 0, const Renderer::TileDone& tile_done = {},
+                    Renderer::TileColor tile_color = Renderer::TileColor::kFloatPlanes);
 
   glm::mat4 ViewProjection(int frame) const;
   glm::vec3 EyeAt(int frame) const;

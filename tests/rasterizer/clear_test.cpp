@@ -52,7 +52,8 @@ TEST_CASE("frames resolved tile by tile show each frame's own clear, whatever th
   test::ConstantColorParams white{glm::vec4(1.0f)};
   std::vector<DrawCommand> draws = {{&triangle, test::ConstantColorShader(), &white, {}}};
   std::vector<glm::vec4> seen(static_cast<size_t>(frame.Width()) * frame.Height());
-  const Renderer::TileDone keep = [&](int tile, const float* color, const float*, bool) {
+  const Renderer::TileDone keep = [&](int tile, const FinishedTile& finished) {
+    const float* color = finished.color;
     const TileRect r = frame.TileRectOf(tile);
     for (int y = r.y0; y < r.y0 + r.height; ++y) {
       for (int x = r.x0; x < r.x0 + r.width; ++x) {
@@ -82,8 +83,9 @@ TEST_CASE("frames resolved tile by tile show each frame's own clear, whatever th
 TEST_CASE("tiles no triangle reached are reported untouched and resolve to the same bytes by their rows",
           "[renderer][clear]") {
   // 200 x 150 (partial tiles) with a triangle over the top-left corner; flat and gradient clears,
-  // linear and sRGB: the tile-by-tile resolve, untouched tiles by their first column, must equal
-  // the whole-frame resolve of the same frame byte for byte.
+  // linear and sRGB, float tiles and (linear) RGBA8 tiles, one after the other so a scratch tile
+  // holding the clear in one form is not taken for the other: the tile-by-tile resolve, untouched
+  // tiles by their first column, must equal the whole-frame resolve of the same frame byte for byte.
   Renderer renderer(2);
   FrameBuffer tiled(200, 150), whole(200, 150);
   std::vector<ClipVertex> corner(3);
@@ -95,19 +97,24 @@ TEST_CASE("tiles no triangle reached are reported untouched and resolve to the s
   const glm::vec4 red(0.8f, 0.1f, 0.05f, 1.0f), blue(0.02f, 0.3f, 0.9f, 1.0f);
   for (const ClearColor& clear : {ClearColor(red), ClearColor(red, blue)}) {
     for (const Encoding8 encoding : {Encoding8::kLinear, Encoding8::kSrgb}) {
-      std::vector<uint8_t> pixels(static_cast<size_t>(tiled.Width()) * tiled.Height() * 4);
-      std::atomic<int> untouched_tiles = 0, touched_tiles = 0;
-      const Renderer::TileDone resolve = [&](int tile, const float* color, const float*, bool untouched) {
-        ++(untouched ? untouched_tiles : touched_tiles);
-        ResolveTileRgba8(color, tiled.TileRectOf(tile), tiled.Width(), encoding, pixels.data(), untouched);
-      };
-      renderer.RenderFrame(tiled, clear, draws, OutputChannel::kColor, resolve);
-      renderer.RenderFrame(whole, clear, draws);
-      CHECK(pixels == ResolveRgba8(whole, encoding));
-      // The triangle covers the top-left tiles only; every other tile is reported untouched.
-      CHECK(touched_tiles > 0);
-      CHECK(untouched_tiles > touched_tiles);
-      CHECK(untouched_tiles + touched_tiles == tiled.TileCount());
+      for (const Renderer::TileColor tile_color : {Renderer::TileColor::kFloatPlanes, Renderer::TileColor::kLinearRgba8}) {
+        if (encoding == Encoding8::kSrgb && tile_color == Renderer::TileColor::kLinearRgba8) continue;
+        std::vector<uint8_t> pixels(static_cast<size_t>(tiled.Width()) * tiled.Height() * 4);
+        std::atomic<int> untouched_tiles = 0, touched_tiles = 0, rgba8_tiles = 0;
+        const Renderer::TileDone resolve = [&](int tile, const FinishedTile& finished) {
+          ++(finished.untouched ? untouched_tiles : touched_tiles);
+          rgba8_tiles += finished.rgba8 != nullptr;
+          ResolveFinishedTile(finished, tiled.TileRectOf(tile), tiled.Width(), encoding, pixels.data());
+        };
+        renderer.RenderFrame(tiled, clear, draws, OutputChannel::kColor, resolve, tile_color);
+        renderer.RenderFrame(whole, clear, draws);
+        CHECK(pixels == ResolveRgba8(whole, encoding));
+        CHECK(rgba8_tiles == (tile_color == Renderer::TileColor::kLinearRgba8 ? tiled.TileCount() : 0));
+        // The triangle covers the top-left tiles only; every other tile is reported untouched.
+        CHECK(touched_tiles > 0);
+        CHECK(untouched_tiles > touched_tiles);
+        CHECK(untouched_tiles + touched_tiles == tiled.TileCount());
+      }
     }
   }
 }

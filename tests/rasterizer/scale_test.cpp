@@ -93,7 +93,8 @@ TEST_CASE("a 16384x16384 frame renders tile by tile without full-frame storage",
   std::atomic<int> tiles_done{0}, shaded{0}, wrong_colour{0};
   Renderer renderer(2);
   renderer.RenderFrame(frame, glm::vec4(0.0f), {&draw, 1}, OutputChannel::kColor,
-                       [&](int, const float* color, const float*, bool) {
+                       [&](int, const FinishedTile& finished) {
+                         const float* color = finished.color;
                          ++tiles_done;
                          for (int i = 0; i < kPixelsPerTile; ++i) {
                            const float r = color[i], g = color[kPixelsPerTile + i];

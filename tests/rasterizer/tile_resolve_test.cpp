@@ -1,7 +1,7 @@
 // The tile resolve (rasterizer/tile_resolve.h) equals OpenGL's per-pixel UNORM8 conversion of the
-// swizzled float tile on every SIMD target: whole-width tiles on 64-byte rows (streamed on AVX-512
-// and AVX2), partial tiles, rows off the line alignment and uniform rows, writing no byte outside
-// the tile.
+// swizzled float tile on every SIMD target, and a tile of RGBA8 words (ResolveFinishedTile) resolves
+// to the same image: whole-width tiles on 64-byte rows (streamed on AVX-512 and AVX2), partial
+// tiles, rows off the line alignment and uniform rows, writing no byte outside the tile.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rasterizer/frame_buffer.h"
+#include "rasterizer/resolve.h"
 #include "rasterizer/tile_resolve.h"
 #include "tests/for_each_target.h"
 
@@ -44,6 +45,15 @@ TileColor UniformRows(TileColor color) {
     }
   }
   return color;
+}
+
+// The tile as RGBA8 words (R in the low byte), each channel converted by ToUnorm8.
+std::vector<uint32_t, CacheLineAllocator<uint32_t>> Words(const TileColor& color) {
+  std::vector<uint32_t, CacheLineAllocator<uint32_t>> words(kPixelsPerTile);
+  for (int o = 0; o < kPixelsPerTile; ++o) {
+    for (int c = 0; c < 4; ++c) words[o] |= uint32_t{ToUnorm8(color[c * kPixelsPerTile + o])} << (8 * c);
+  }
+  return words;
 }
 
 // The image `image_width` x `rows` with the tile at `rect` resolved as OpenGL would, every other
@@ -85,14 +95,33 @@ TEST_CASE("the tile resolve equals the per-pixel UNORM8 conversion on every targ
                     << c.misalign << (c.uniform_rows ? ", uniform rows" : ""));
     const TileColor& color = c.uniform_rows ? uniform : random;
     const std::vector<uint8_t> expected = Expected(color, c.rect, kWidth, kRows);
+    const auto words = Words(color);
     ForEachTarget([&] {
-      Rgba8Image storage(expected.size() + 64, kUntouched);
-      uint8_t* image = storage.data() + c.misalign;
-      ResolveTileRgba8(color.data(), c.rect, kWidth, Encoding8::kLinear, image, c.uniform_rows);
-      CHECK(std::vector<uint8_t>(image, image + expected.size()) == expected);
-      CHECK(storage[expected.size() + c.misalign] == kUntouched);  // nothing written past the image
+      for (const bool from_words : {false, true}) {
+        INFO((from_words ? "RGBA8 words" : "float planes"));
+        Rgba8Image storage(expected.size() + 64, kUntouched);
+        uint8_t* image = storage.data() + c.misalign;
+        if (from_words) {
+          FinishedTile tile;
+          tile.rgba8 = words.data();
+          tile.untouched = c.uniform_rows;
+          ResolveFinishedTile(tile, c.rect, kWidth, Encoding8::kLinear, image);
+        } else {
+          ResolveTileRgba8(color.data(), c.rect, kWidth, Encoding8::kLinear, image, c.uniform_rows);
+        }
+        CHECK(std::vector<uint8_t>(image, image + expected.size()) == expected);
+        CHECK(storage[expected.size() + c.misalign] == kUntouched);  // nothing written past the image
+      }
     });
   }
+}
+
+TEST_CASE("a tile of linear RGBA8 words is not resolved as sRGB", "[resolve]") {
+  const auto words = Words(RandomTile(4));
+  FinishedTile tile;
+  tile.rgba8 = words.data();
+  Rgba8Image image(64 * 64 * 4);
+  CHECK_THROWS_AS(ResolveFinishedTile(tile, {0, 0, 64, 64}, 64, Encoding8::kSrgb, image.data()), std::invalid_argument);
 }
 
 }  // namespace
