@@ -35,7 +35,7 @@ struct StoredWords {
   }
 };
 
-// Where pixel (x, y) of the tile lies in the image, for the streamed resolves below.
+// Where pixel (x, y) of the tile lies in the image, for the whole-row resolves below.
 HWY_INLINE uint8_t* ImageAt(uint8_t* HWY_RESTRICT rgba, const TileRect& rect, size_t row_bytes, int x, int y) {
   return rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0 + x) * 4;
 }
@@ -50,22 +50,24 @@ HWY_INLINE __m512i BlockRows(const Words& words, int bx, int by) {
 }
 
 // A whole-width tile on AVX-512 whose rows start on cache lines: 16x4 pixels at a time (4 blocks),
-// the four blocks' rows transposed into 64-byte image rows and written with streaming stores, or,
-// for uniform rows, each row's first pixel repeated over its four lines. Whole lines written around
-// the cache: the image is not read first (no read-for-ownership) and does not evict the tiles
-// being shaded.
+// the four blocks' rows transposed into 64-byte image rows, or, for uniform rows, each row's first
+// pixel repeated over its four lines, one aligned store per line. Ordinary stores, not streaming
+// ones: streamed lines had to reach memory at the end of every tile's task (TBB's atomic there
+// waited for them, perf on Zen 5), and bench-sphere T, mostly untouched tiles, took 0.92x the
+// frame at 1 thread and 0.93x at 2 with the lines going through the cache, bench-wall T 0.96x and
+// 0.97x (December 24, RGBA8 tiles).
 template <class Words>
-void ResolveWholeTileRowsStreamed(const Words& words, const TileRect& rect, size_t row_bytes,
-                                  uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
-  const auto stream = [&](int y, int x, __m512i pixels) {
-    _mm512_stream_si512(reinterpret_cast<__m512i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
+void ResolveWholeTileRows(const Words& words, const TileRect& rect, size_t row_bytes, uint8_t* HWY_RESTRICT rgba,
+                          bool uniform_rows) {
+  const auto store = [&](int y, int x, __m512i pixels) {
+    _mm512_store_si512(reinterpret_cast<__m512i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
   };
   for (int by = 0; by < rect.height; by += 4) {
     if (uniform_rows) {
       const __m512i rows = BlockRows(words, 0, by);
       for (int y = 0; y < 4 && by + y < rect.height; ++y) {
         const __m512i row = _mm512_permutexvar_epi32(_mm512_set1_epi32(4 * y), rows);
-        for (int x = 0; x < kTileSize; x += 16) stream(by + y, x, row);
+        for (int x = 0; x < kTileSize; x += 16) store(by + y, x, row);
       }
       continue;
     }
@@ -81,10 +83,9 @@ void ResolveWholeTileRowsStreamed(const Words& words, const TileRect& rect, size
                                      _mm512_shuffle_i32x4(low01, low23, _MM_SHUFFLE(3, 1, 3, 1)),
                                      _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(2, 0, 2, 0)),
                                      _mm512_shuffle_i32x4(high01, high23, _MM_SHUFFLE(3, 1, 3, 1))};
-      for (int y = 0; y < 4 && by + y < rect.height; ++y) stream(by + y, bx, image_rows[y]);
+      for (int y = 0; y < 4 && by + y < rect.height; ++y) store(by + y, bx, image_rows[y]);
     }
   }
-  _mm_sfence();  // streamed lines reach memory before the tile is reported done
 }
 #elif HWY_TARGET == HWY_AVX2
 // Rows 2h and 2h + 1 of 4x4 block (bx, by) as RGBA8 words: the first row in the low 128 bits.
@@ -94,11 +95,12 @@ HWY_INLINE __m256i BlockRowPair(const Words& words, int bx, int by, int h) {
   return _mm256_permutevar8x32_epi32(word.raw, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
 }
 
-// The AVX2 form of the above: a 64-byte image line is two 32-byte streaming stores (the core's
-// write-combining buffer joins them, so the line is still not read first).
+// The AVX2 form of the above, but with streaming stores, as measured on Zen 3 before the RGBA8 tiles
+// (not since): a 64-byte image line is two 32-byte streaming stores (the core's write-combining
+// buffer joins them, so the line is not read first).
 template <class Words>
-void ResolveWholeTileRowsStreamed(const Words& words, const TileRect& rect, size_t row_bytes,
-                                  uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+void ResolveWholeTileRows(const Words& words, const TileRect& rect, size_t row_bytes, uint8_t* HWY_RESTRICT rgba,
+                          bool uniform_rows) {
   const auto stream = [&](int y, int x, __m256i pixels) {
     _mm256_stream_si256(reinterpret_cast<__m256i*>(ImageAt(rgba, rect, row_bytes, x, y)), pixels);
   };
@@ -143,7 +145,7 @@ void ResolveTileWords(const Words& words, const TileRect& rect, int image_width,
 #if HWY_TARGET <= HWY_AVX3 || HWY_TARGET == HWY_AVX2
   const uintptr_t first_row = reinterpret_cast<uintptr_t>(rgba + static_cast<size_t>(rect.y0) * row_bytes) + rect.x0 * 4u;
   if (rect.width == kTileSize && first_row % 64 == 0 && row_bytes % 64 == 0) {
-    ResolveWholeTileRowsStreamed(words, rect, row_bytes, rgba, uniform_rows);
+    ResolveWholeTileRows(words, rect, row_bytes, rgba, uniform_rows);
     return;
   }
 #endif

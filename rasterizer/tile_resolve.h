@@ -20,9 +20,9 @@ struct TileRect {
 // `image_width` pixels per row, row 0 = top. `uniform_rows`: every row of the tile is one colour
 // (a tile holding only the clear): each row's first pixel is converted and repeated, the same bytes
 // at a fraction of the reads.
-// On AVX-512 and AVX2, whole-width tiles whose rows start on 64-byte lines are written with
-// streaming stores (no read of the image's lines first): give the image that alignment
-// (Rgba8Image).
+// On AVX-512 and AVX2, whole-width tiles whose rows start on 64-byte lines are written a line at a
+// time (AVX2: with streaming stores, no read of the image's lines first): give the image that
+// alignment (Rgba8Image).
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
                       uint8_t* rgba, bool uniform_rows = false);
 
