@@ -7,6 +7,7 @@
 #include "rasterizer/resolve.h"
 #include "scenes/scene_camera.h"
 #include "techniques/displacement_stage.h"
+#include "techniques/patch_occlusion.h"
 #include "techniques/punctual_light.h"
 
 namespace knurl {
@@ -20,6 +21,8 @@ struct SceneRenderer::ObjectDraw {
   Technique technique;
   DrawCommand command;
   float height_slope = -1.0f;  // displacement with a fixed height mip: HeightSlopeBound, for back-face culling
+  bool convex_base = false;    // displacement: IsConvexDisplacementBase, so its base may cull its patches
+  OccluderDepth occluder;      // adaptive displacement of a convex base: the base's depth this frame
 };
 
 namespace {
@@ -125,6 +128,9 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     if (draw->technique == Technique::kDisplacement && HeightLodOf(object, settings) >= 0.0f) {
       draw->height_slope = HeightSlopeBound(*object.material.height);  // once: O(texels)
     }
+    if (draw->technique == Technique::kDisplacement) {
+      draw->convex_base = IsConvexDisplacementBase(draw->vertices, object.mesh->indices);  // once: O(n log n)
+    }
     draw->command.params = &draw->params;
     objects_.push_back(std::move(draw));
   }
@@ -176,6 +182,7 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     displacement.cull_back_faces = !shadow_pass && draw.command.state.cull == CullMode::kBack;
     if (shadow_pass) displacement.normals = DisplacementNormals::kNormalMap;  // the map is not read
     displacement.height_slope = draw.height_slope;
+    if (!shadow_pass && !displacement.uniform && draw.occluder.Width() > 0) displacement.occluder = &draw.occluder;
     const bool quads = displacement.uniform && !object.quad_patches.empty();
     return std::make_unique<DisplacedSurfaceSource>(
         draw.vertices, quads ? std::span<const uint32_t>() : std::span<const uint32_t>(object.mesh->indices),
@@ -247,6 +254,18 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
   shadow_view_.depth = shadow_depth_.data();
 }
 
+// Adaptive dicing of a convex base gets the base's depth, to skip the patches it hides
+// (patch_occlusion.h): at 1 px most of the far side of bench-sphere's patches, which no back-face
+// bound culls. Uniform dicing dices every patch: it is bench-spec's D, the same work as llvmpipe's.
+OccluderDepth SceneRenderer::OccluderFor(Renderer& renderer, size_t i, const glm::mat4& view_projection) {
+  const ObjectDraw& draw = *objects_[i];
+  const bool adaptive = settings_.dice_rate || !scene_.objects[i].displacement.uniform;
+  if (!adaptive || !draw.convex_base || !draw.command.state.depth_test || !draw.command.state.depth_write) return {};
+  if (!occluder_frame_) occluder_frame_ = std::make_unique<FrameBuffer>(width_, height_);
+  return RenderOccluderDepth(renderer, *occluder_frame_, draw.vertices.positions, scene_.objects[i].mesh->indices,
+                             view_projection);
+}
+
 FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int frame,
                                  const Renderer::TileDone& tile_done, Renderer::TileColor tile_color) {
   for (const auto& draw : objects_) {
@@ -263,6 +282,7 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.params.view_projection = view_projection;
     draw.params.shadow_map = settings_.shadows ? shadow_view_ : ShadowMapView{};
     if (draw.technique == Technique::kDisplacement) {
+      draw.occluder = OccluderFor(renderer, i, view_projection);
       draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, false);
       draw.command.geometry = draw.geometry.get();
     } else {

@@ -17,6 +17,7 @@
 #include "techniques/shadow_map.h"
 #include "techniques/surface_geometry.h"
 #include "techniques/max_mip_chain.h"
+#include "techniques/patch_occlusion.h"
 #include "techniques/texture_view.h"
 
 namespace knurl {
@@ -60,6 +61,9 @@ class SceneRenderer {
                                                int height, float dice_scale, bool shadow_pass) const;
   std::unique_ptr<IndexedMeshSource> MakeMeshSource(size_t object, const glm::mat4& view_projection) const;
   void RenderShadowMap(Renderer& renderer);
+  // The depth of object `object`'s base mesh this frame where it may cull the object's patches
+  // (DisplacementSettings::occluder); empty otherwise.
+  OccluderDepth OccluderFor(Renderer& renderer, size_t object, const glm::mat4& view_projection);
 
   const Scene& scene_;
   RenderSettings settings_;
@@ -71,6 +75,7 @@ class SceneRenderer {
   std::map<std::tuple<const Texture*, bool, ExactSurface>, std::unique_ptr<MaxMipChain>> max_mips_;
   std::vector<std::unique_ptr<ObjectDraw>> objects_;
   std::unique_ptr<FrameBuffer> shadow_frame_;
+  std::unique_ptr<FrameBuffer> occluder_frame_;  // the image's size; its tiles are scratch tiles
   std::vector<float> shadow_depth_;
   ShadowMapView shadow_view_;
   TextureView flat_normal_;  // stands in for a missing normal map: (0.5, 0.5, 1)

@@ -6,10 +6,13 @@
 #include <string>
 #include <unordered_map>
 
+#include <glm/gtc/matrix_access.hpp>
+
 #include "rasterizer/parallel_loop.h"
 #include "techniques/height_points.h"
 #include "techniques/micro_vertex_displacement.h"
 #include "techniques/patch_interpolation.h"
+#include "techniques/patch_occlusion.h"
 #include "techniques/patch_tessellation.h"
 
 namespace knurl {
@@ -119,6 +122,7 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
     settings_.height_slope = HeightSlopeBound(height);
   }
   if (settings_.normals == DisplacementNormals::kSurface) ComputeUvGradients();
+  if (settings_.occluder && OcclusionSound()) occluder_ = settings_.occluder;
 }
 
 void DisplacedSurfaceSource::ComputeUvGradients() {
@@ -173,11 +177,12 @@ void DisplacedSurfaceSource::Prepare() {
                                                                  : PlanQuad(patch - triangle_patches);
                       }
                     });
-  micro_triangles_ = frustum_culled_ = back_face_culled_ = 0;
+  micro_triangles_ = frustum_culled_ = back_face_culled_ = occluded_ = 0;
   for (size_t patch = 0; patch < plans_.size(); ++patch) {
     const PatchPlan& plan = plans_[patch];
     frustum_culled_ += plan.cull == Cull::kFrustum;
     back_face_culled_ += plan.cull == Cull::kBackFace;
+    occluded_ += plan.cull == Cull::kOccluded;
     if (plan.cull != Cull::kKept) continue;
     micro_triangles_ += patch < triangle_patches
                             ? PatternTriangleCount({plan.outer[0], plan.outer[1], plan.outer[2]}, plan.inner)
@@ -201,6 +206,8 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t pa
     plan.cull = Cull::kFrustum;
   } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
     plan.cull = Cull::kBackFace;
+  } else if (occluder_ && HiddenByBase(c)) {
+    plan.cull = Cull::kOccluded;
   }
   return plan;
 }
@@ -254,22 +261,36 @@ int DisplacedSurfaceSource::InnerLevel(const uint32_t (&corners)[3], const std::
   return std::max(1, static_cast<int>(level));
 }
 
-bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) const {
-  // A displaced point is p + h normalize(sum w_i n_i) = sum w_i (p_i + (h / L) n_i) with
-  // L = |sum w_i n_i| >= sqrt(c), c the smallest pairwise dot of the corner normals. So it lies in
-  // the hull of p_i +- n_i d / sqrt(c): if all those points are outside one clip plane, no
-  // displaced point of the patch can be visible.
-  glm::vec3 normals[4];
+namespace {
+
+// The corner normals of a patch and how far from its flat patch a displaced point can get along
+// them: a displaced point is p + h normalize(sum w_i n_i) = sum w_i (p_i + (h / L) n_i) with
+// L = |sum w_i n_i| >= sqrt(c), c the smallest pairwise dot of the (unit) corner normals, so it
+// lies in the hull of p_i + t n_i for |t| <= d / sqrt(c), d the largest |displacement|. False
+// where the normals are too far apart for a useful bound.
+bool PatchReach(const SurfaceVertices& vertices, std::span<const uint32_t> corners, float max_displacement,
+                glm::vec3 (&normals)[4], float& reach) {
   for (size_t i = 0; i < corners.size(); ++i) {
-    const float* v = vertices_.varyings.data() + static_cast<size_t>(corners[i]) * kSurfaceVaryingCount;
+    const float* v = vertices.varyings.data() + static_cast<size_t>(corners[i]) * kSurfaceVaryingCount;
     normals[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
   }
   float min_dot = 1.0f;
   for (size_t i = 0; i < corners.size(); ++i) {
     for (size_t j = i + 1; j < corners.size(); ++j) min_dot = std::min(min_dot, glm::dot(normals[i], normals[j]));
   }
-  if (!(min_dot > 1e-4f)) return false;  // normals too far apart for a useful bound: keep the patch
-  const float reach = max_displacement_ / std::sqrt(min_dot);
+  if (!(min_dot > 1e-4f)) return false;
+  reach = max_displacement / std::sqrt(min_dot);
+  return true;
+}
+
+}  // namespace
+
+bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) const {
+  // If all the hull's points (PatchReach) are outside one clip plane, no displaced point of the
+  // patch can be visible.
+  glm::vec3 normals[4];
+  float reach = 0.0f;
+  if (!PatchReach(vertices_, corners, max_displacement_, normals, reach)) return false;  // keep the patch
   uint32_t outside_all = 0x3F;
   for (size_t i = 0; i < corners.size(); ++i) {
     const glm::vec3 p = vertices_.positions[corners[i]];
@@ -282,6 +303,67 @@ bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) 
     }
   }
   return outside_all != 0;
+}
+
+bool DisplacedSurfaceSource::OcclusionSound() const {
+  if (!eye_known_ || !quads_.empty() || std::min(settings_.bias, settings_.scale + settings_.bias) < 0.0f) return false;
+  // Every prism (PatchReach with t in [0, reach]) lies within `shell` of the base solid K.
+  float shell = 0.0f;
+  float eye_distance = -INFINITY;  // a lower bound of the eye's distance from K: its farthest face plane
+  for (size_t t = 0; t + 2 < triangles_.size(); t += 3) {
+    const std::span<const uint32_t> corners = triangles_.subspan(t, 3);
+    glm::vec3 normals[4];
+    float reach = 0.0f;
+    if (!PatchReach(vertices_, corners, max_displacement_, normals, reach)) return false;
+    shell = std::max(shell, reach);
+    const glm::vec3 p0 = vertices_.positions[corners[0]];
+    const glm::vec3 m = glm::cross(vertices_.positions[corners[1]] - p0, vertices_.positions[corners[2]] - p0);
+    eye_distance = std::max(eye_distance, glm::dot(m, eye_ - p0) / glm::length(m));
+  }
+  if (!(eye_distance > shell)) return false;
+  // The near plane (clip z + w = 0) is affine: beyond it at both ends of every corner's reach, so
+  // for every prism.
+  const glm::vec4 near_plane = glm::row(view_projection_, 2) + glm::row(view_projection_, 3);
+  for (size_t i = 0; i < vertices_.positions.size(); ++i) {
+    const float* v = vertices_.varyings.data() + i * kSurfaceVaryingCount;
+    const glm::vec3 n(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
+    for (const glm::vec3& q : {vertices_.positions[i], vertices_.positions[i] + n * shell}) {
+      if (!(glm::dot(near_plane, glm::vec4(q, 1.0f)) > 0.0f)) return false;
+    }
+  }
+  return true;
+}
+
+// Occlusion by the base (patch_occlusion.h). Let K be the convex solid the base bounds (the caller
+// checked IsConvexDisplacementBase), every displacement d >= 0 along the unit normals. A micro-vertex
+// of patch F is q = s + t nu with s on F and nu.n_F > 0 (every corner normal points out of F), so
+// it lies in F's outer half-space, and so does every micro-triangle of F: moving the micro-vertices
+// from their flat positions (the base itself) out to q, the micro-mesh never meets K's interior,
+// and it winds once around each interior point X, as the base does. The eye lies farther from K
+// than any prism (OcclusionSound), so it winds zero times: the segment from the eye to X crosses
+// the micro-mesh, entering, i.e. through a front-facing micro-triangle, which is beyond the near
+// plane (OcclusionSound) and inside the pixel. Take a pixel whose ray first meets the base at
+// depth z_b and enters K there, X just after; any micro-triangle of this patch covering the pixel
+// lies in the patch's prism, at depth >= the prism's nearest z_min > z_b: the front-facing one,
+// nearer than X, hides it under GL_LESS. That front triangle's own patch is never culled so: its
+// prism reaches nearer than X, within the margin of z_b. The ring of blocks OccluderDepth::Hides
+// adds keeps away the silhouette, where a ray meets the base without entering K.
+bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3]) const {
+  glm::vec3 normals[4];
+  float reach = 0.0f;
+  if (!PatchReach(vertices_, std::span<const uint32_t>(c), max_displacement_, normals, reach)) return false;
+  float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, nearest = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    for (float t : {0.0f, reach}) {
+      const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[c[i]] + normals[i] * t, 1.0f);
+      if (!(clip.w > 0.0f)) return false;
+      // The rasterizer's viewport transform (triangle_setup.cpp): rows grow downwards.
+      const float x = (clip.x / clip.w * 0.5f + 0.5f) * viewport_.x, y = (0.5f - clip.y / clip.w * 0.5f) * viewport_.y;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      nearest = std::min(nearest, clip.z / clip.w * 0.5f + 0.5f);
+    }
+  }
+  return occluder_->Hides(x0, y0, x1, y1, nearest);
 }
 
 namespace {

@@ -6,7 +6,7 @@
 // Shared edges are diced identically and their vertices computed in a canonical order, so the
 // displaced mesh is crack-free bit for bit. Patches are diced chunk by chunk, straight into the
 // binner: memory stays bounded however fine the dicing. Before any dicing, Prepare() plans every
-// patch (frustum and back-face culling with conservative bounds, edge levels) and refuses a draw
+// patch (frustum, back-face and occlusion culling with conservative bounds, edge levels) and refuses a draw
 // whose micro-triangle count exceeds the cap, so a too-fine request fails at once instead of
 // running for hours.
 #pragma once
@@ -26,6 +26,8 @@
 #include "techniques/texture.h"
 
 namespace knurl {
+
+class OccluderDepth;
 
 // Micro-triangles one displacement draw may produce: 2^26, about 11x bench-sphere's uniform 6.2M,
 // i.e. a few seconds of dicing on two cores at the measured tens of millions per second. Binned
@@ -52,6 +54,11 @@ struct DisplacementSettings {
   // can face the eye. Needs a fixed height_lod (see CulledAsBackFacing) and a perspective view.
   bool cull_back_faces = false;
   float height_slope = -1.0f;  // HeightSlopeBound(height), if known; < 0: computed when needed
+  // The depth of the patches' own base mesh in this view (patch_occlusion.h), only where the caller
+  // has checked IsConvexDisplacementBase on it: skip triangle patches it hides. Used only with
+  // displacement along the normal (scale + bias and bias >= 0), the eye outside the displaced
+  // shell and the shell wholly beyond the near plane; the draw must test and write depth.
+  const OccluderDepth* occluder = nullptr;
 };
 
 // Bound on |grad h| of the bilinear (and trilinear) height over uv, in height units per UV unit,
@@ -89,13 +96,14 @@ class DisplacedSurfaceSource final : public GeometrySource {
   size_t MicroTriangleCount() const { return micro_triangles_; }
   size_t FrustumCulledPatches() const { return frustum_culled_; }
   size_t BackFaceCulledPatches() const { return back_face_culled_; }
+  size_t OccludedPatches() const { return occluded_; }
   bool PatchCulled(size_t patch) const { return plans_[patch].cull != Cull::kKept; }
 
   // Conservative bound of the displacement (largest |offset| along the normal).
   float MaxDisplacement() const { return max_displacement_; }
 
  private:
-  enum class Cull : uint8_t { kKept, kFrustum, kBackFace };
+  enum class Cull : uint8_t { kKept, kFrustum, kBackFace, kOccluded };
   struct PatchPlan {
     std::array<uint8_t, 3> outer;  // levels of edges 0-1, 1-2, 2-0 (quads: unused)
     uint8_t inner;                 // inner level (quads: the level)
@@ -107,6 +115,9 @@ class DisplacedSurfaceSource final : public GeometrySource {
   void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   bool CulledByFrustum(std::span<const uint32_t> corners) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
+  // Whether settings.occluder may cull this view's patches (see DisplacementSettings::occluder).
+  bool OcclusionSound() const;
+  bool HiddenByBase(const uint32_t (&corners)[3]) const;
   bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
   // Adaptive: from the patch's projected area, at most the longest edge's level.
@@ -161,7 +172,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   // DisplacementNormals::kSurface: per vertex, the surface gradients of u and v (world units^-1).
   std::vector<glm::vec3> grad_u_, grad_v_;
   std::vector<PatchPlan> plans_;
-  size_t micro_triangles_ = 0, frustum_culled_ = 0, back_face_culled_ = 0;
+  const OccluderDepth* occluder_ = nullptr;  // settings.occluder where OcclusionSound()
+  size_t micro_triangles_ = 0, frustum_culled_ = 0, back_face_culled_ = 0, occluded_ = 0;
 };
 
 }  // namespace knurl

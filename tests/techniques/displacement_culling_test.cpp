@@ -1,7 +1,8 @@
 // Back-face culling before dicing (DisplacedSurfaceSource::CulledAsBackFacing): a patch is skipped
 // only when the rasterizer would drop every micro-triangle it makes, checked triangle by triangle
 // with the rasterizer's own setup and image by image (with and without the cull, bit for bit), and
-// it skips a measurable share of a gently displaced sphere. Also the micro-triangle cap.
+// it skips a measurable share of a gently displaced sphere. The occlusion cull by the base
+// (patch_occlusion.h), image by image, and where it must stand aside. Also the micro-triangle cap.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,10 +10,14 @@
 #include <numbers>
 
 #include "rasterizer/frame_buffer.h"
+#include "rasterizer/depth_only.h"
 #include "rasterizer/renderer.h"
+#include "rasterizer/resolve.h"
 #include "rasterizer/triangle_setup.h"
+#include "rasterizer/vertex_stage.h"
 #include "scenes/shapes.h"
 #include "techniques/displacement_stage.h"
+#include "techniques/patch_occlusion.h"
 #include "tests/rasterizer/test_functors.h"
 
 namespace knurl::test {
@@ -106,6 +111,36 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
   patches = source.PatchCount();
 }
 
+// Every micro-vertex of the patches `culling` skips and `plain` dices lies behind the base's depth
+// at its pixel (base: the depth of its triangles, no culling), or off screen. Returns the vertices checked.
+size_t CheckOccludedPatchesLieBehindBase(const DisplacedSurfaceSource& plain, const DisplacedSurfaceSource& culling,
+                                         const SurfaceVertices& vertices, std::span<const uint32_t> triangles,
+                                         const glm::mat4& view_projection) {
+  IndexedMeshSource base(vertices.positions, {}, 0, triangles, view_projection);
+  DrawCommand draw{&base, DepthOnlyShader(), nullptr, {}};
+  draw.state.cull = CullMode::kNone;
+  FrameBuffer frame(kSize, kSize);
+  Renderer(2).RenderFrame(frame, glm::vec4(0.0f), {&draw, 1});
+  const std::vector<float> depth = ResolveDepth(frame);
+  std::vector<ClipVertex> micro;
+  std::vector<uint32_t> micro_triangles;
+  size_t checked = 0, in_front = 0;
+  for (size_t patch = 0; patch < culling.PatchCount(); ++patch) {
+    if (plain.PatchCulled(patch) || !culling.PatchCulled(patch)) continue;
+    culling.DicePatch(patch, micro, micro_triangles);
+    for (const ClipVertex& v : micro) {
+      const glm::vec3 ndc = glm::vec3(v.clip) / v.clip.w;
+      const int x = static_cast<int>(std::floor((ndc.x * 0.5f + 0.5f) * kSize));
+      const int y = static_cast<int>(std::floor((0.5f - ndc.y * 0.5f) * kSize));
+      if (v.clip.w <= 0.0f || x < 0 || y < 0 || x >= kSize || y >= kSize) continue;
+      ++checked;
+      in_front += !(ndc.z * 0.5f + 0.5f > depth[static_cast<size_t>(y) * kSize + x]);
+    }
+  }
+  CHECK(in_front == 0);
+  return checked;
+}
+
 }  // namespace
 
 TEST_CASE("back-face culling before dicing never drops a micro-triangle the rasterizer would keep",
@@ -164,6 +199,65 @@ TEST_CASE(
           c.min_covered);  // the sheet: every covered pixel is one naive patch culling loses
     CHECK(culling.BackFaceCulledPatches() > 0);
     CHECK(differ == 0);
+  }
+}
+
+TEST_CASE("patches a convex base hides are skipped, and the image is the same bit for bit",
+          "[displacement][culling][occlusion]") {
+  const Texture bumps = GentleBumps();
+  const Mesh sphere = MakeUvSphere(1.0f, 48, 24, {2, 1});
+  const SurfaceVertices vertices = BuildSurfaceVertices(sphere, glm::mat4(1.0f));
+  REQUIRE(IsConvexDisplacementBase(vertices, sphere.indices));
+  struct OcclusionCase {
+    const char* name;
+    glm::mat4 view_projection;
+    float scale;
+    bool culls;
+  };
+  const glm::mat4 wide_near = glm::perspective(glm::radians(60.0f), 1.0f, 0.36f, 50.0f);
+  const OcclusionCase cases[] = {
+      {"outside", View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.08f, true},
+      // Bumps tall enough to rise beyond the silhouette from patches behind it, by more than the
+      // ring of blocks OccluderDepth::Hides keeps.
+      {"close up, tall bumps", View({0.0f, 0.6f, 2.2f}, {0.0f, 0.2f, 0.0f}, 60.0f), 0.4f, true},
+      // The eye within reach of the bumps: the displaced shell may wind around it.
+      {"the eye inside the shell", View({0.0f, 0.0f, 1.05f}, {0.0f, 0.0f, 0.0f}, 100.0f), 0.08f, false},
+      // The near plane cuts the front of the shell open, uncovering the inside.
+      {"the near plane cuts the shell",
+       wide_near * glm::lookAt(glm::vec3(0.0f, 0.0f, 1.4f), glm::vec3(0.0f), glm::vec3(0, 1, 0)), 0.08f, false},
+  };
+  for (const OcclusionCase& c : cases) {
+    DisplacementSettings settings;
+    settings.scale = c.scale;
+    settings.dice_rate = 1.5f;
+    settings.cull_back_faces = true;
+    DisplacedSurfaceSource plain(vertices, sphere.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    Renderer renderer(2);
+    FrameBuffer scratch(kSize, kSize);
+    const OccluderDepth occluder =
+        RenderOccluderDepth(renderer, scratch, vertices.positions, sphere.indices, c.view_projection);
+    settings.occluder = &occluder;
+    DisplacedSurfaceSource culling(vertices, sphere.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    const std::vector<glm::vec4> reference = RenderPositions(plain);
+    const std::vector<glm::vec4> culled = RenderPositions(culling);
+    int covered = 0, differ = 0;
+    for (size_t i = 0; i < reference.size(); ++i) {
+      covered += reference[i] != glm::vec4(0.0f);
+      differ += reference[i] != culled[i];
+    }
+    INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
+                << culling.OccludedPatches() << " of " << culling.PatchCount() << " patches occluded");
+    CHECK(differ == 0);
+    const size_t checked = CheckOccludedPatchesLieBehindBase(plain, culling, vertices, sphere.indices, c.view_projection);
+    if (c.culls) {
+      CHECK(checked > 5000);  // measured: 8634 outside, 8870 close up
+      CHECK(covered > 2000);
+      // Measured: outside 399 of 2304 (17 %), close up 513 (22 %): at 192 px the ring of 8 px
+      // blocks keeps a wide band along the silhouette.
+      CHECK(culling.OccludedPatches() * 10 > culling.PatchCount());
+    } else {
+      CHECK(culling.OccludedPatches() == 0);
+    }
   }
 }
 
