@@ -346,8 +346,8 @@ bool DisplacedSurfaceSource::OcclusionSound() const {
 // depth z_b and enters K there, X just after; any micro-triangle of this patch covering the pixel
 // lies in the patch's prism, at depth >= the prism's nearest z_min > z_b: the front-facing one,
 // nearer than X, hides it under GL_LESS. That front triangle's own patch is never culled so: its
-// prism reaches nearer than X, within the margin of z_b. The ring of blocks OccluderDepth::Hides
-// adds keeps away the silhouette, where a ray meets the base without entering K.
+// prism reaches nearer than X, within the margin of z_b. The neighbouring pixels OccluderDepth::Hides
+// also tests keep away the silhouette, where a ray meets the base without entering K.
 bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3]) const {
   glm::vec3 normals[4];
   float reach = 0.0f;

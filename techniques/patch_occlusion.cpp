@@ -190,13 +190,19 @@ OccluderDepth::OccluderDepth(int width, int height)
       farthest_(static_cast<size_t>(columns_) * rows_, 1.0f) {}
 
 void OccluderDepth::AddTile(const TileRect& rect, const float* depth) {
-  static_assert(kTileSize % kBlock == 0);
+  // A 4x4 block is 16 consecutive depths of the swizzled tile (frame_buffer.h).
+  static_assert(kBlock == 4 && kTileSize % kBlock == 0);
   for (int y = 0; y < rect.height; y += kBlock) {
     for (int x = 0; x < rect.width; x += kBlock) {
+      const float* block = depth + SwizzledPixelOffset(x, y);
       float farthest = 0.0f;
-      for (int dy = 0; dy < kBlock && y + dy < rect.height; ++dy) {
-        for (int dx = 0; dx < kBlock && x + dx < rect.width; ++dx) {
-          farthest = std::max(farthest, depth[SwizzledPixelOffset(x + dx, y + dy)]);
+      if (x + kBlock <= rect.width && y + kBlock <= rect.height) {
+        for (int i = 0; i < kBlock * kBlock; ++i) farthest = std::max(farthest, block[i]);
+      } else {  // the frame's last column or row of blocks: only its pixels in the frame
+        for (int dy = 0; dy < kBlock && y + dy < rect.height; ++dy) {
+          for (int dx = 0; dx < kBlock && x + dx < rect.width; ++dx) {
+            farthest = std::max(farthest, depth[SwizzledPixelOffset(x + dx, y + dy)]);
+          }
         }
       }
       farthest_[static_cast<size_t>((rect.y0 + y) / kBlock) * columns_ + (rect.x0 + x) / kBlock] = farthest;
@@ -206,12 +212,13 @@ void OccluderDepth::AddTile(const TileRect& rect, const float* depth) {
 
 bool OccluderDepth::Hides(float x0, float y0, float x1, float y1, float nearest) const {
   if (farthest_.empty() || !(x0 <= x1) || !(y0 <= y1) || !std::isfinite(nearest)) return false;
-  // Pixel centres the box can cover lie within it; one more block on each side (see the header).
+  // Pixels whose centres the box holds, and their neighbours (see the header): from pixel
+  // floor(x0 - 1.5) to floor(x1 + 0.5), in blocks; and one more pixel for the vertices' snapping.
   const auto block = [](float pixel, int count) {
-    return static_cast<int>(std::clamp(std::floor(pixel / kBlock), -1.0f, static_cast<float>(count)));
+    return static_cast<int>(std::clamp(std::floor(pixel / kBlock), 0.0f, static_cast<float>(count - 1)));
   };
-  const int bx0 = std::max(0, block(x0, columns_) - 1), bx1 = std::min(columns_ - 1, block(x1, columns_) + 1);
-  const int by0 = std::max(0, block(y0, rows_) - 1), by1 = std::min(rows_ - 1, block(y1, rows_) + 1);
+  const int bx0 = block(x0 - 2.5f, columns_), bx1 = block(x1 + 1.5f, columns_);
+  const int by0 = block(y0 - 2.5f, rows_), by1 = block(y1 + 1.5f, rows_);
   const float limit = nearest - kMargin;
   for (int by = by0; by <= by1; ++by) {
     const float* row = farthest_.data() + static_cast<size_t>(by) * columns_;

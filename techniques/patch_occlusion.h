@@ -5,7 +5,7 @@
 // behind the base's depth wherever they could cover a pixel is therefore hidden (the proof in
 // full: DisplacedSurfaceSource::HiddenByBase). The base's depth is a depth-only pass over its
 // triangles (bench-sphere: 16 k of them, against the million micro-triangles they dice into),
-// reduced to the farthest depth per 8x8 pixel block.
+// reduced to the farthest depth per 4x4 pixel block.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +35,7 @@ bool IsConvexDisplacementBase(const SurfaceVertices& vertices, std::span<const u
 // nothing was drawn.
 class OccluderDepth {
  public:
-  static constexpr int kBlock = 8;  // divides kTileSize: each block lies in one tile
+  static constexpr int kBlock = 4;  // the tiles' 4x4 blocks (frame_buffer.h)
   OccluderDepth() = default;
   OccluderDepth(int width, int height);
 
@@ -43,9 +43,10 @@ class OccluderDepth {
   int Height() const { return height_; }
   // Takes the depth of tile `rect` (swizzled, frame_buffer.h). Tiles may be added concurrently.
   void AddTile(const TileRect& rect, const float* depth);
-  // Whether every block within one block of the pixel box [x0, x1] x [y0, y1] (clamped to the
-  // frame) is nearer than `nearest` by kMargin. The ring of blocks keeps the test away from the
-  // base's silhouette, where a pixel's ray may only graze the solid.
+  // Whether every block holding a pixel whose centre lies in the pixel box [x0, x1] x [y0, y1], or
+  // a neighbour of one (clamped to the frame), is nearer than `nearest` by kMargin. The neighbours
+  // keep the test off the base's silhouette, where a pixel's ray may only graze the solid: there
+  // the pixel next to it on the outside is uncovered, its block's depth 1.
   bool Hides(float x0, float y0, float x1, float y1, float nearest) const;
 
   // Window depth the base must be nearer by: above the rasterizer's rounding of interpolated depth

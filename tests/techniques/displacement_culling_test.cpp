@@ -217,8 +217,7 @@ TEST_CASE("patches a convex base hides are skipped, and the image is the same bi
   const glm::mat4 wide_near = glm::perspective(glm::radians(60.0f), 1.0f, 0.36f, 50.0f);
   const OcclusionCase cases[] = {
       {"outside", View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.08f, true},
-      // Bumps tall enough to rise beyond the silhouette from patches behind it, by more than the
-      // ring of blocks OccluderDepth::Hides keeps.
+      // Bumps tall enough to rise beyond the silhouette from patches well behind it.
       {"close up, tall bumps", View({0.0f, 0.6f, 2.2f}, {0.0f, 0.2f, 0.0f}, 60.0f), 0.4f, true},
       // The eye within reach of the bumps: the displaced shell may wind around it.
       {"the eye inside the shell", View({0.0f, 0.0f, 1.05f}, {0.0f, 0.0f, 0.0f}, 100.0f), 0.08f, false},
@@ -252,9 +251,8 @@ TEST_CASE("patches a convex base hides are skipped, and the image is the same bi
     if (c.culls) {
       CHECK(checked > 5000);  // measured: 8634 outside, 8870 close up
       CHECK(covered > 2000);
-      // Measured: outside 399 of 2304 (17 %), close up 513 (22 %): at 192 px the ring of 8 px
-      // blocks keeps a wide band along the silhouette.
-      CHECK(culling.OccludedPatches() * 10 > culling.PatchCount());
+      // Measured: outside 668 of 2304 (29 %), close up 691 (30 %).
+      CHECK(culling.OccludedPatches() * 5 > culling.PatchCount());
     } else {
       CHECK(culling.OccludedPatches() == 0);
     }

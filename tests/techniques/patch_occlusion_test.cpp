@@ -74,7 +74,8 @@ TEST_CASE("open, concave, split, inside-out and broken bases may not", "[displac
   CHECK_FALSE(Convex(nan));
 }
 
-TEST_CASE("the base hides a box only where every block around it is nearer by the margin", "[displacement][occlusion]") {
+TEST_CASE("the base hides a box only where the blocks of its pixels and their neighbours are nearer by the margin",
+          "[displacement][occlusion]") {
   // A 64 x 40 frame (one tile): the base at depth 0.5 left of x = 32, nothing (the clear, 1) right of it.
   OccluderDepth occluder(64, 40);
   float depth[kPixelsPerTile];
@@ -84,8 +85,11 @@ TEST_CASE("the base hides a box only where every block around it is nearer by th
   occluder.AddTile({0, 0, 64, 40}, depth);
   const float behind = 0.6f;
   CHECK(occluder.Hides(4, 4, 10, 10, behind));
-  CHECK(occluder.Hides(17, 30, 23, 39, behind));    // blocks up to x = 31, and the last row of blocks
-  CHECK_FALSE(occluder.Hides(25, 4, 26, 10, behind));  // the ring reaches the uncovered block at x = 32
+  CHECK(occluder.Hides(17, 30, 23, 39, behind));  // and the last row of blocks
+  // Pixels up to x = 29 hold centres of [25, 30.4], their neighbours (and a pixel for snapping)
+  // reach 31; from 30.5 on they reach the uncovered block at x = 32.
+  CHECK(occluder.Hides(25, 4, 30.4f, 10, behind));
+  CHECK_FALSE(occluder.Hides(25, 4, 30.6f, 10, behind));
   CHECK_FALSE(occluder.Hides(40, 4, 50, 10, behind));
   CHECK_FALSE(occluder.Hides(4, 4, 10, 10, 0.5f + OccluderDepth::kMargin / 2));  // not nearer by the margin
   CHECK(occluder.Hides(4, 4, 10, 10, 0.5f + 2 * OccluderDepth::kMargin));
