@@ -233,7 +233,9 @@ OccluderDepth RenderOccluderDepth(Renderer& renderer, FrameBuffer& scratch, std:
                                   std::span<const uint32_t> triangles, const glm::mat4& view_projection) {
   IndexedMeshSource base(positions, {}, 0, triangles, view_projection);
   DrawCommand command{&base, DepthOnlyShader(), nullptr, {}};
-  command.state.cull = CullMode::kNone;  // the nearest base triangle, whichever way it faces
+  // From outside a convex closed surface wound counter-clockwise (IsConvexDisplacementBase), the
+  // nearest triangle on any ray faces the eye: back faces are culled as in the scenes' draws.
+  command.state.cull = CullMode::kBack;
   command.state.color_write = false;
   OccluderDepth occluder(scratch.Width(), scratch.Height());
   renderer.RenderFrame(scratch, glm::vec4(0.0f), std::span<const DrawCommand>(&command, 1), OutputChannel::kColor,

@@ -58,8 +58,8 @@ class OccluderDepth {
   std::vector<float> farthest_;
 };
 
-// Renders the depth of `triangles` over `positions` (no culling) into the tiles of `scratch` (the
-// frame's size) and reduces it to an OccluderDepth.
+// Renders the depth of `triangles` over `positions`, a base IsConvexDisplacementBase accepts (back
+// faces culled), into the tiles of `scratch` (the frame's size) and reduces it to an OccluderDepth.
 OccluderDepth RenderOccluderDepth(Renderer& renderer, FrameBuffer& scratch, std::span<const glm::vec3> positions,
                                   std::span<const uint32_t> triangles, const glm::mat4& view_projection);
 
