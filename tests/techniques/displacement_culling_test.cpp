@@ -57,6 +57,17 @@ std::vector<glm::vec4> RenderPositions(GeometrySource& source) {
   return out;
 }
 
+// Pixels `reference` covers, and pixels where `culled` renders differently.
+struct RenderDifference {
+  int covered, differ;
+};
+RenderDifference CompareRenders(GeometrySource& reference, GeometrySource& culled) {
+  const std::vector<glm::vec4> a = RenderPositions(reference), b = RenderPositions(culled);
+  RenderDifference d{0, 0};
+  for (size_t i = 0; i < a.size(); ++i) d.covered += a[i] != glm::vec4(0.0f), d.differ += a[i] != b[i];
+  return d;
+}
+
 struct CullCase {
   const char* name;
   Mesh mesh;
@@ -185,13 +196,7 @@ TEST_CASE(
     settings.cull_back_faces = true;
     DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection,
                                    kSize, kSize);
-    const std::vector<glm::vec4> reference = RenderPositions(all);
-    const std::vector<glm::vec4> culled = RenderPositions(culling);
-    int covered = 0, differ = 0;
-    for (size_t i = 0; i < reference.size(); ++i) {
-      covered += reference[i] != glm::vec4(0.0f);
-      differ += reference[i] != culled[i];
-    }
+    const auto [covered, differ] = CompareRenders(all, culling);
     INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
                 << culling.BackFaceCulledPatches() << " of " << culling.PatchCount()
                 << " patches culled");
@@ -237,13 +242,7 @@ TEST_CASE("patches a convex base hides are skipped, and the image is the same bi
         RenderOccluderDepth(renderer, scratch, vertices.positions, sphere.indices, c.view_projection);
     settings.occluder = &occluder;
     DisplacedSurfaceSource culling(vertices, sphere.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
-    const std::vector<glm::vec4> reference = RenderPositions(plain);
-    const std::vector<glm::vec4> culled = RenderPositions(culling);
-    int covered = 0, differ = 0;
-    for (size_t i = 0; i < reference.size(); ++i) {
-      covered += reference[i] != glm::vec4(0.0f);
-      differ += reference[i] != culled[i];
-    }
+    const auto [covered, differ] = CompareRenders(plain, culling);
     INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
                 << culling.OccludedPatches() << " of " << culling.PatchCount() << " patches occluded");
     CHECK(differ == 0);
