@@ -122,7 +122,10 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
     settings_.height_slope = HeightSlopeBound(height);
   }
   if (settings_.normals == DisplacementNormals::kSurface) ComputeUvGradients();
-  if (settings_.occluder && OcclusionSound()) occluder_ = settings_.occluder;
+  if (settings_.occluder && settings_.occluder->Width() == viewport_width &&
+      settings_.occluder->Height() == viewport_height && OcclusionSound()) {
+    occluder_ = settings_.occluder;
+  }
 }
 
 void DisplacedSurfaceSource::ComputeUvGradients() {
@@ -318,7 +321,8 @@ bool DisplacedSurfaceSource::OcclusionSound() const {
     shell = std::max(shell, reach);
     const glm::vec3 p0 = vertices_.positions[corners[0]];
     const glm::vec3 m = glm::cross(vertices_.positions[corners[1]] - p0, vertices_.positions[corners[2]] - p0);
-    eye_distance = std::max(eye_distance, glm::dot(m, eye_ - p0) / glm::length(m));
+    const float area2 = glm::length(m);
+    if (area2 > 0.0f) eye_distance = std::max(eye_distance, glm::dot(m, eye_ - p0) / area2);  // collapsed: no plane
   }
   if (!(eye_distance > shell)) return false;
   // The near plane (clip z + w = 0) is affine: beyond it at both ends of every corner's reach, so
@@ -336,8 +340,9 @@ bool DisplacedSurfaceSource::OcclusionSound() const {
 
 // Occlusion by the base (patch_occlusion.h). Let K be the convex solid the base bounds (the caller
 // checked IsConvexDisplacementBase), every displacement d >= 0 along the unit normals. A micro-vertex
-// of patch F is q = s + t nu with s on F and nu.n_F > 0 (every corner normal points out of F), so
-// it lies in F's outer half-space, and so does every micro-triangle of F: moving the micro-vertices
+// of patch F is q = s + t nu with s on F and nu.n_F > 0 (every corner normal points out of F; for a
+// face collapsed to a point or a segment, out of a neighbour's plane through it), so it lies in F's
+// outer half-space, and so does every micro-triangle of F: moving the micro-vertices
 // from their flat positions (the base itself) out to q, the micro-mesh never meets K's interior,
 // and it winds once around each interior point X, as the base does. The eye lies farther from K
 // than any prism (OcclusionSound), so it winds zero times: the segment from the eye to X crosses

@@ -54,8 +54,8 @@ struct DisplacementSettings {
   // can face the eye. Needs a fixed height_lod (see CulledAsBackFacing) and a perspective view.
   bool cull_back_faces = false;
   float height_slope = -1.0f;  // HeightSlopeBound(height), if known; < 0: computed when needed
-  // The depth of the patches' own base mesh in this view (patch_occlusion.h), only where the caller
-  // has checked IsConvexDisplacementBase on it: skip triangle patches it hides. Used only with
+  // The depth of the patches' own base mesh in this view at the viewport's size (patch_occlusion.h),
+  // only where the caller has checked IsConvexDisplacementBase on it: skip triangle patches it hides. Used only with
   // displacement along the normal (scale + bias and bias >= 0), the eye outside the displaced
   // shell and the shell wholly beyond the near plane; the draw must test and write depth.
   const OccluderDepth* occluder = nullptr;
