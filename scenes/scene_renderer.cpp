@@ -38,6 +38,11 @@ float HeightLodOf(const SceneObject& object, const RenderSettings& settings) {
   return settings.dice_rate ? DisplacementSettings{}.height_lod : object.displacement.height_lod;
 }
 
+// Whether a displacement draw dices adaptively: --dice-rate asks for it on any scene.
+bool DicesAdaptively(const SceneObject& object, const RenderSettings& settings) {
+  return settings.dice_rate || !object.displacement.uniform;
+}
+
 Texture SolidTexture(uint32_t texel, const char* name) {
   TextureLevel level{1, 1, {texel}};
   return MakeMipmappedTexture(level, 4, ColorSpace::kLinear, WrapMode::kRepeat, name);
@@ -182,7 +187,8 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     displacement.cull_back_faces = !shadow_pass && draw.command.state.cull == CullMode::kBack;
     if (shadow_pass) displacement.normals = DisplacementNormals::kNormalMap;  // the map is not read
     displacement.height_slope = draw.height_slope;
-    if (!shadow_pass && !displacement.uniform && draw.occluder.Width() > 0) displacement.occluder = &draw.occluder;
+    // OccluderFor leaves the occluder empty wherever the cull does not apply.
+    if (!shadow_pass && draw.occluder.Width() > 0) displacement.occluder = &draw.occluder;
     const bool quads = displacement.uniform && !object.quad_patches.empty();
     return std::make_unique<DisplacedSurfaceSource>(
         draw.vertices, quads ? std::span<const uint32_t>() : std::span<const uint32_t>(object.mesh->indices),
@@ -259,8 +265,7 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
 // bound culls. Uniform dicing dices every patch: it is bench-spec's D, the same work as llvmpipe's.
 OccluderDepth SceneRenderer::OccluderFor(Renderer& renderer, size_t i, const glm::mat4& view_projection) {
   const ObjectDraw& draw = *objects_[i];
-  const bool adaptive = settings_.dice_rate || !scene_.objects[i].displacement.uniform;
-  if (!adaptive || !draw.convex_base || !draw.command.state.depth_test || !draw.command.state.depth_write) return {};
+  if (!DicesAdaptively(scene_.objects[i], settings_) || !draw.convex_base || !draw.command.state.depth_test || !draw.command.state.depth_write) return {};
   if (!occluder_frame_) occluder_frame_ = std::make_unique<FrameBuffer>(width_, height_);
   return RenderOccluderDepth(renderer, *occluder_frame_, draw.vertices.positions, scene_.objects[i].mesh->indices,
                              view_projection);

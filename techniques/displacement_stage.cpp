@@ -205,11 +205,12 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t pa
   const int inner = InnerLevel(c, outer);
   PatchPlan plan{{static_cast<uint8_t>(outer[0]), static_cast<uint8_t>(outer[1]), static_cast<uint8_t>(outer[2])},
                  static_cast<uint8_t>(inner), Cull::kKept};
-  if (CulledByFrustum(c)) {
+  const PatchBound bound = BoundOf(c);
+  if (CulledByFrustum(c, bound)) {
     plan.cull = Cull::kFrustum;
   } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
     plan.cull = Cull::kBackFace;
-  } else if (occluder_ && HiddenByBase(c)) {
+  } else if (occluder_ && HiddenByBase(c, bound)) {
     plan.cull = Cull::kOccluded;
   }
   return plan;
@@ -220,7 +221,7 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanQuad(size_t patch)
   const int level =
       std::max({EdgeLevel(c[0], c[1]), EdgeLevel(c[1], c[2]), EdgeLevel(c[2], c[3]), EdgeLevel(c[3], c[0])});
   PatchPlan plan{{static_cast<uint8_t>(level), 0, 0}, static_cast<uint8_t>(level), Cull::kKept};
-  if (CulledByFrustum(c)) plan.cull = Cull::kFrustum;
+  if (CulledByFrustum(c, BoundOf(c))) plan.cull = Cull::kFrustum;
   return plan;
 }
 
@@ -264,41 +265,36 @@ int DisplacedSurfaceSource::InnerLevel(const uint32_t (&corners)[3], const std::
   return std::max(1, static_cast<int>(level));
 }
 
-namespace {
-
-// The corner normals of a patch and how far from its flat patch a displaced point can get along
-// them: a displaced point is p + h normalize(sum w_i n_i) = sum w_i (p_i + (h / L) n_i) with
-// L = |sum w_i n_i| >= sqrt(c), c the smallest pairwise dot of the (unit) corner normals, so it
-// lies in the hull of p_i + t n_i for |t| <= d / sqrt(c), d the largest |displacement|. False
-// where the normals are too far apart for a useful bound.
-bool PatchReach(const SurfaceVertices& vertices, std::span<const uint32_t> corners, float max_displacement,
-                glm::vec3 (&normals)[4], float& reach) {
+// A displaced point is p + h normalize(sum w_i n_i) = sum w_i (p_i + (h / L) n_i) with
+// L = |sum w_i n_i| >= sqrt(c), c the smallest pairwise dot of the (unit) corner normals, so it lies
+// in the hull of p_i + t n_i for |t| <= d / sqrt(c), d the largest |displacement|.
+DisplacedSurfaceSource::PatchBound DisplacedSurfaceSource::BoundOf(std::span<const uint32_t> corners) const {
+  PatchBound bound;
   for (size_t i = 0; i < corners.size(); ++i) {
-    const float* v = vertices.varyings.data() + static_cast<size_t>(corners[i]) * kSurfaceVaryingCount;
-    normals[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
+    const float* v = vertices_.varyings.data() + static_cast<size_t>(corners[i]) * kSurfaceVaryingCount;
+    bound.normals[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
   }
   float min_dot = 1.0f;
   for (size_t i = 0; i < corners.size(); ++i) {
-    for (size_t j = i + 1; j < corners.size(); ++j) min_dot = std::min(min_dot, glm::dot(normals[i], normals[j]));
+    for (size_t j = i + 1; j < corners.size(); ++j) {
+      min_dot = std::min(min_dot, glm::dot(bound.normals[i], bound.normals[j]));
+    }
   }
-  if (!(min_dot > 1e-4f)) return false;
-  reach = max_displacement / std::sqrt(min_dot);
-  return true;
+  bound.valid = min_dot > 1e-4f;
+  if (bound.valid) bound.reach = max_displacement_ / std::sqrt(min_dot);
+  return bound;
 }
 
-}  // namespace
-
-bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) const {
-  // If all the hull's points (PatchReach) are outside one clip plane, no displaced point of the
-  // patch can be visible.
-  glm::vec3 normals[4];
-  float reach = 0.0f;
-  if (!PatchReach(vertices_, corners, max_displacement_, normals, reach)) return false;  // keep the patch
+bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners, const PatchBound& bound) const {
+  // If all the hull's points (BoundOf) are outside one clip plane, no displaced point of the patch
+  // can be visible.
+  if (!bound.valid) return false;  // keep the patch
+  const float reach = bound.reach;
   uint32_t outside_all = 0x3F;
   for (size_t i = 0; i < corners.size(); ++i) {
     const glm::vec3 p = vertices_.positions[corners[i]];
     for (float s : {-reach, reach}) {
-      const glm::vec4 c = view_projection_ * glm::vec4(p + normals[i] * s, 1.0f);
+      const glm::vec4 c = view_projection_ * glm::vec4(p + bound.normals[i] * s, 1.0f);
       uint32_t outside = 0;
       outside |= (c.x < -c.w) << 0 | (c.x > c.w) << 1 | (c.y < -c.w) << 2 | (c.y > c.w) << 3;
       outside |= (c.z < -c.w) << 4 | (c.z > c.w) << 5;
@@ -310,15 +306,14 @@ bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners) 
 
 bool DisplacedSurfaceSource::OcclusionSound() const {
   if (!eye_known_ || !quads_.empty() || std::min(settings_.bias, settings_.scale + settings_.bias) < 0.0f) return false;
-  // Every prism (PatchReach with t in [0, reach]) lies within `shell` of the base solid K.
+  // Every prism (BoundOf, t in [0, reach]) lies within `shell` of the base solid K.
   float shell = 0.0f;
   float eye_distance = -INFINITY;  // a lower bound of the eye's distance from K: its farthest face plane
   for (size_t t = 0; t + 2 < triangles_.size(); t += 3) {
     const std::span<const uint32_t> corners = triangles_.subspan(t, 3);
-    glm::vec3 normals[4];
-    float reach = 0.0f;
-    if (!PatchReach(vertices_, corners, max_displacement_, normals, reach)) return false;
-    shell = std::max(shell, reach);
+    const PatchBound bound = BoundOf(corners);
+    if (!bound.valid) return false;
+    shell = std::max(shell, bound.reach);
     const glm::vec3 p0 = vertices_.positions[corners[0]];
     const glm::vec3 m = glm::cross(vertices_.positions[corners[1]] - p0, vertices_.positions[corners[2]] - p0);
     const float area2 = glm::length(m);
@@ -353,14 +348,12 @@ bool DisplacedSurfaceSource::OcclusionSound() const {
 // nearer than X, hides it under GL_LESS. That front triangle's own patch is never culled so: its
 // prism reaches nearer than X, within the margin of z_b. The neighbouring pixels OccluderDepth::Hides
 // also tests keep away the silhouette, where a ray meets the base without entering K.
-bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3]) const {
-  glm::vec3 normals[4];
-  float reach = 0.0f;
-  if (!PatchReach(vertices_, std::span<const uint32_t>(c), max_displacement_, normals, reach)) return false;
+bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3], const PatchBound& bound) const {
+  if (!bound.valid) return false;
   float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, nearest = INFINITY;
   for (int i = 0; i < 3; ++i) {
-    for (float t : {0.0f, reach}) {
-      const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[c[i]] + normals[i] * t, 1.0f);
+    for (float t : {0.0f, bound.reach}) {
+      const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[c[i]] + bound.normals[i] * t, 1.0f);
       if (!(clip.w > 0.0f)) return false;
       // The rasterizer's viewport transform (triangle_setup.cpp): rows grow downwards.
       const float x = (clip.x / clip.w * 0.5f + 0.5f) * viewport_.x, y = (0.5f - clip.y / clip.w * 0.5f) * viewport_.y;

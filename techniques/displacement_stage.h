@@ -113,11 +113,19 @@ class DisplacedSurfaceSource final : public GeometrySource {
   PatchPlan PlanQuad(size_t patch) const;
   void DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
-  bool CulledByFrustum(std::span<const uint32_t> corners) const;
+  // A patch's corner normals and how far along them its displaced points can get (BoundOf); not
+  // valid where the normals spread too far for a useful bound.
+  struct PatchBound {
+    glm::vec3 normals[4];
+    float reach = 0.0f;
+    bool valid = false;
+  };
+  PatchBound BoundOf(std::span<const uint32_t> corners) const;
+  bool CulledByFrustum(std::span<const uint32_t> corners, const PatchBound& bound) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
   // Whether settings.occluder may cull this view's patches (see DisplacementSettings::occluder).
   bool OcclusionSound() const;
-  bool HiddenByBase(const uint32_t (&corners)[3]) const;
+  bool HiddenByBase(const uint32_t (&corners)[3], const PatchBound& bound) const;
   bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
   // Adaptive: from the patch's projected area, at most the longest edge's level.
