@@ -17,12 +17,27 @@ FrameBuffer::FrameBuffer(int width, int height) : width_(width), height_(height)
   tiles_y_ = (height + kTileSize - 1) / kTileSize;
 }
 
+void FrameBuffer::EnsureDepth() {
+  if (depth_) return;
+  depth_ = hwy::AllocateAligned<float>(static_cast<size_t>(TileCount()) * kPixelsPerTile);
+  if (!depth_) throw std::bad_alloc();
+  std::fill_n(depth_.get(), static_cast<size_t>(TileCount()) * kPixelsPerTile, 1.0f);
+}
+
 void FrameBuffer::EnsureStorage() {
   if (HasStorage()) return;
+  EnsureDepth();
   color_ = hwy::AllocateAligned<float>(static_cast<size_t>(TileCount()) * 4 * kPixelsPerTile);
-  depth_ = hwy::AllocateAligned<float>(static_cast<size_t>(TileCount()) * kPixelsPerTile);
-  if (!color_ || !depth_) throw std::bad_alloc();
+  if (!color_) throw std::bad_alloc();
   for (int tile = 0; tile < TileCount(); ++tile) ClearTile(tile, glm::vec4(0.0f), 1.0f);
+}
+
+void FrameBuffer::EnsureRgba8Storage() {
+  if (HasRgba8Storage()) return;
+  EnsureDepth();
+  rgba8_ = hwy::AllocateAligned<uint32_t>(static_cast<size_t>(TileCount()) * kPixelsPerTile);
+  if (!rgba8_) throw std::bad_alloc();
+  std::fill_n(rgba8_.get(), static_cast<size_t>(TileCount()) * kPixelsPerTile, 0u);
 }
 
 void FrameBuffer::ClearTile(int tile, const glm::vec4& color, float depth) {

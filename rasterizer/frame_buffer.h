@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <hwy/aligned_allocator.h>
 #include <glm/glm.hpp>
 
@@ -50,9 +51,14 @@ class FrameBuffer {
   }
 
   // Full-frame storage is allocated on first use: a frame resolved tile by tile straight into an
-  // 8-bit image (Renderer::RenderFrame with tile_done) never needs it.
+  // 8-bit image (Renderer::RenderFrame with tile_done) in scratch tiles never needs it.
   void EnsureStorage();
   bool HasStorage() const { return color_ != nullptr; }
+  // The colour as linear RGBA8 words instead (Renderer::TileColor::kLinearRgba8, same swizzle), for
+  // frames resolved tile by tile that keep their tiles here: a quarter of the float planes' bytes.
+  void EnsureRgba8Storage();
+  bool HasRgba8Storage() const { return rgba8_ != nullptr; }
+  uint32_t* TileRgba8(int tile) { return rgba8_.get() + static_cast<size_t>(tile) * kPixelsPerTile; }
 
   void ClearTile(int tile, const glm::vec4& color, float depth);
 
@@ -65,6 +71,8 @@ class FrameBuffer {
   int width_, height_, tiles_x_, tiles_y_;
   hwy::AlignedFreeUniquePtr<float[]> color_;  // vector-aligned: batches are aligned loads
   hwy::AlignedFreeUniquePtr<float[]> depth_;
+  hwy::AlignedFreeUniquePtr<uint32_t[]> rgba8_;
+  void EnsureDepth();
 };
 
 }  // namespace knurl

@@ -78,6 +78,9 @@ struct Renderer::Impl {
   tbb::task_arena arena;
   tbb::enumerable_thread_specific<ScratchTile> scratch;
   std::vector<std::unique_ptr<Binner>> binners;  // two banks of one per chunk of a wave, reused
+  std::vector<uint8_t> pending_clears;  // per storage tile: not cleared yet, holds the clear in name
+  const FrameBuffer* kept_target = nullptr;  // whose tiles the last frame kept (TileContinuity)
+  TileColor kept_form = TileColor::kFloatPlanes;
 };
 
 Renderer::Renderer(int threads)
@@ -88,7 +91,7 @@ Renderer::~Renderer() = default;
 
 FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
                                  std::span<const DrawCommand> draws, OutputChannel output,
-                                 const TileDone& tile_done, TileColor tile_color) {
+                                 const TileDone& tile_done, TileColor tile_color, TileContinuity continuity) {
   FrameStats stats;
   for (const DrawCommand& draw : draws) {
     if (draw.geometry->VaryingCount() > kMaxVaryings) {
@@ -98,6 +101,12 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
   const size_t wave_size = ChunksPerWave(threads_);
   const float guard_band = GuardBandNdc(target.Width(), target.Height());
   const int tile_count = target.TileCount();
+  // Tiles handed to tile_done hold the colour form asked for; tiles read from `target` afterwards, float planes.
+  const TileColor color_form = tile_done ? tile_color : TileColor::kFloatPlanes;
+  if (continuity.load && (impl_->kept_target != &target || impl_->kept_form != color_form)) {
+    throw std::logic_error("RenderFrame: loads tiles that no frame of this size and colour form kept");
+  }
+  impl_->kept_target = nullptr;
   // The arena may run the frame on one of its own threads.
   ForkJoinEdges frame_edges;
   frame_edges.Fork();
@@ -114,9 +123,34 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
     // the tiles drain the other.
     const size_t binner_count = std::min(wave_count, size_t{2}) * wave_size;
     while (impl_->binners.size() < binner_count) impl_->binners.push_back(std::make_unique<Binner>());
-    const bool use_scratch = tile_done && wave_count == 1;
-    const TileColor scratch_color = use_scratch ? tile_color : TileColor::kFloatPlanes;
-    if (!use_scratch) target.EnsureStorage();
+    const bool use_scratch = tile_done && wave_count == 1 && !continuity.load && !continuity.keep;
+    const bool rgba8_storage = !use_scratch && color_form == TileColor::kLinearRgba8;
+    if (!use_scratch) rgba8_storage ? target.EnsureRgba8Storage() : target.EnsureStorage();
+    // Storage tiles are cleared when a triangle first reaches them: most tiles around a small
+    // object never are. A tile_done gets such a tile as a scratch tile holding the clear.
+    std::vector<uint8_t>& pending = impl_->pending_clears;
+    if (!continuity.load) pending.assign(static_cast<size_t>(tile_count), 1);
+    auto clear_storage = [&](int tile, int tile_y0) {
+      if (rgba8_storage) {
+        ClearTileRgba8(target.TileRgba8(tile), target.TileDepth(tile), clear.top, clear.bottom, tile_y0, target.Height());
+      } else {
+        ClearTileBuffers(target.TileColor(tile), target.TileDepth(tile), clear.top, clear.bottom, tile_y0,
+                         target.Height());
+      }
+      pending[tile] = 0;
+    };
+    auto scratch_holding_clear = [&](int tile_y0) -> ScratchTile& {
+      ScratchTile& scratch = impl_->scratch.local();
+      if (!scratch.Holds(clear, color_form, tile_y0, target.Height())) {
+        if (color_form == TileColor::kLinearRgba8) {
+          ClearTileRgba8(scratch.rgba8.get(), scratch.depth.get(), clear.top, clear.bottom, tile_y0, target.Height());
+        } else {
+          ClearTileBuffers(scratch.color.get(), scratch.depth.get(), clear.top, clear.bottom, tile_y0, target.Height());
+        }
+      }
+      scratch.Remember(clear, color_form, tile_y0, target.Height());
+      return scratch;
+    };
 
     auto binner_of = [&](size_t wave, size_t i) -> Binner& {
       return *impl_->binners[(wave % 2) * wave_size + (i - wave * wave_size)];
@@ -143,23 +177,15 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       const size_t first = wave * wave_size, last = wave_end(wave);
       TileShadeJob job;
       const int tile_y0 = (tile / target.TilesX()) * kTileSize;
-      ScratchTile* scratch = use_scratch ? &impl_->scratch.local() : nullptr;
+      ScratchTile* scratch = use_scratch ? &scratch_holding_clear(tile_y0) : nullptr;
       if (scratch) {
         job.color = scratch->color.get();
         job.depth = scratch->depth.get();
-        if (scratch_color == TileColor::kLinearRgba8) job.rgba8 = scratch->rgba8.get();
-        if (!scratch->Holds(clear, scratch_color, tile_y0, target.Height())) {
-          if (job.rgba8) {
-            ClearTileRgba8(job.rgba8, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
-          } else {
-            ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
-          }
-        }
-        scratch->Remember(clear, scratch_color, tile_y0, target.Height());
+        if (color_form == TileColor::kLinearRgba8) job.rgba8 = scratch->rgba8.get();
       } else {
-        job.color = target.TileColor(tile);
         job.depth = target.TileDepth(tile);
-        if (wave == 0) ClearTileBuffers(job.color, job.depth, clear.top, clear.bottom, tile_y0, target.Height());
+        job.color = rgba8_storage ? nullptr : target.TileColor(tile);
+        job.rgba8 = rgba8_storage ? target.TileRgba8(tile) : nullptr;
       }
       job.tile_x0 = (tile % target.TilesX()) * kTileSize;
       job.tile_y0 = tile_y0;
@@ -171,6 +197,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
         const auto& list = binner.TileList(tile);
         if (list.empty()) continue;
         if (scratch) scratch->holds_clear = false;  // shaded from here on
+        if (!scratch && pending[tile]) clear_storage(tile, tile_y0);
         const DrawCommand& draw = draws[chunks[i].draw];
         job.params = draw.params;
         job.arena = binner.Arena();
@@ -179,17 +206,27 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
         job.state = draw.state;
         draw.shade(job);
       }
-      if (last == chunks.size() && tile_done) {
-        FinishedTile finished;
-        if (job.rgba8) {
-          finished.rgba8 = job.rgba8;
+      if (last != chunks.size()) return;
+      const bool never_reached = !scratch && pending[tile];
+      // Read from `target` afterwards: it must hold the clear. Kept: the next frame clears it if need be.
+      if (never_reached && !tile_done && !continuity.keep) clear_storage(tile, tile_y0);
+      if (!tile_done) return;
+      if (never_reached) scratch = &scratch_holding_clear(tile_y0);
+      FinishedTile finished;
+      if (scratch) {
+        if (color_form == TileColor::kLinearRgba8) {
+          finished.rgba8 = scratch->rgba8.get();
         } else {
-          finished.color = job.color;
+          finished.color = scratch->color.get();
         }
+        finished.depth = scratch->depth.get();
+        finished.untouched = scratch->holds_clear;
+      } else {
+        finished.color = job.color;
+        finished.rgba8 = job.rgba8;
         finished.depth = job.depth;
-        finished.untouched = scratch && scratch->holds_clear;
-        tile_done(tile, finished);
       }
+      tile_done(tile, finished);
     };
 
     // Step s bins wave s while the tiles shade wave s - 1: one parallel loop over both, so a
@@ -224,6 +261,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, binned_bytes + shaded_wave_bytes);
       shaded_wave_bytes = binned_bytes;
     }
+    if (continuity.keep) impl_->kept_target = &target, impl_->kept_form = color_form;
     frame_edges.LeaveBody();
   });
   frame_edges.Join();

@@ -35,7 +35,8 @@ struct TileShadeJob {
   const std::byte* arena;      // set-up triangles
   const uint32_t* triangles;   // offsets into arena, in submission order
   size_t triangle_count;
-  float* color;                // 4 planes of kPixelsPerTile floats, swizzled (frame_buffer.h)
+  float* color;                // 4 planes of kPixelsPerTile floats, swizzled (frame_buffer.h); null
+                               // where the frame buffer's RGBA8 tiles hold the colour
   uint32_t* rgba8 = nullptr;   // set: the colour is kept here instead, as linear RGBA8 words (same order)
   float* depth;
   int tile_x0, tile_y0;        // pixel origin of the tile
@@ -69,6 +70,15 @@ struct ClearColor {
   ClearColor(const glm::vec4& top_color, const glm::vec4& bottom_color) : top(top_color), bottom(bottom_color) {}
 };
 
+// How a frame meets the tiles of the frame before it: a depth barrier between draws of one image,
+// as a Vulkan render pass ends with storeOp STORE and the next begins with loadOp LOAD. `keep`:
+// the tiles stay in `target`'s storage after the frame. `load`: the frame starts from the tiles a
+// frame with `keep` left there, same size and same tile_color, instead of the clear.
+struct TileContinuity {
+  bool load = false;
+  bool keep = false;
+};
+
 class Renderer {
  public:
   // threads == 0: all cores.
@@ -96,11 +106,15 @@ class Renderer {
   // Clears `target` to `clear` / depth 1 and renders `draws` in order. With `tile_done`, a
   // frame that fits one wave renders each tile in a per-thread scratch tile and hands it over
   // without touching the frame buffer's storage (the fast path for 8-bit output); otherwise the
-  // tiles live in `target`.
+  // tiles live in `target`, as RGBA8 words for tile_color kLinearRgba8 with `tile_done`, else as
+  // float planes (which resolve.h reads). Those are cleared only when a triangle reaches them (or,
+  // without tile_done, at the end): tile_done gets the others as scratch tiles holding the clear,
+  // `untouched`, and their storage stays as it was. A frame that loads passes the kept frame's
+  // `clear`: its unreached tiles hold it in name only.
   FrameStats RenderFrame(FrameBuffer& target, const ClearColor& clear,
                          std::span<const DrawCommand> draws,
                          OutputChannel output = OutputChannel::kColor, const TileDone& tile_done = {},
-                         TileColor tile_color = TileColor::kFloatPlanes);
+                         TileColor tile_color = TileColor::kFloatPlanes, TileContinuity continuity = {});
 
  private:
   struct Impl;

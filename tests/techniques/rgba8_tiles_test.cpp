@@ -2,8 +2,8 @@
 // batch is written, resolve to the bytes of the float tiles' linear resolve on every raster path:
 // large triangles in whole batches, small ones in strips and packed quads, batch groups (relief,
 // texture), the visibility-first raster of diced displacement and untouched tiles, at a frame size
-// with partial tiles. A frame of several waves (the landscape's diced terrain) renders in the frame
-// buffer's float tiles instead and hands those over.
+// with partial tiles; in scratch tiles, and in the frame buffer's RGBA8 tiles where the frame takes
+// several waves (the landscape's diced terrain) or its occlusion passes (adaptive dicing).
 #include <catch2/catch.hpp>
 #include <atomic>
 #include <vector>
@@ -40,25 +40,23 @@ TEST_CASE("RGBA8 tiles resolve to the bytes of the float tiles' linear resolve",
   struct Case {
     const char* scene;
     Technique technique;
-    bool one_wave;
   };
-  const Case c = GENERATE(Case{"bench-wall", Technique::kRelief, true}, Case{"bench-wall", Technique::kTexture, true},
-                          Case{"bench-sphere", Technique::kTexture, true}, Case{"bench-sphere", Technique::kPom, true},
-                          Case{"bench-sphere", Technique::kDisplacement, true},
-                          Case{"landscape", Technique::kDisplacement, false});
+  const Case c = GENERATE(Case{"bench-wall", Technique::kRelief}, Case{"bench-wall", Technique::kTexture},
+                          Case{"bench-sphere", Technique::kTexture}, Case{"bench-sphere", Technique::kPom},
+                          Case{"bench-sphere", Technique::kDisplacement}, Case{"landscape", Technique::kDisplacement});
   INFO(c.scene << " technique " << static_cast<int>(c.technique));
   const Scene scene = MakeBuiltinScene(c.scene);
   RenderSettings settings;
   settings.technique = c.technique;
   settings.width = 203, settings.height = 151;
-  settings.dice_rate = 1.0f;  // displacement: adaptive micro-triangles, one wave at this size
+  settings.dice_rate = 1.0f;  // displacement: adaptive micro-triangles (the landscape's in several waves)
   SceneRenderer scene_renderer(scene, settings);
   FrameBuffer frame(settings.width, settings.height);
   Renderer renderer(2);
   const TiledFrame planes = RenderTiled(scene_renderer, renderer, frame, Renderer::TileColor::kFloatPlanes);
   const TiledFrame words = RenderTiled(scene_renderer, renderer, frame, Renderer::TileColor::kLinearRgba8);
   CHECK(planes.rgba8_tiles == 0);
-  CHECK(words.rgba8_tiles == (c.one_wave ? frame.TileCount() : 0));
+  CHECK(words.rgba8_tiles == frame.TileCount());
   CHECK(words.pixels == planes.pixels);
   // The frame is not the clear alone: at least a tenth of its pixels differ from its first.
   size_t other = 0;
