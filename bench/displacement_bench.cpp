@@ -1,9 +1,8 @@
 // Technique displacement on bench-sphere: bench-spec's uniform tessellation (level 16, 6.2M
 // micro-triangles) and adaptive dicing at RenderSettings::dice_rate 1, 2 and 4 px, whole frames at
 // 1920x1080. Counters: micro-triangles/s (diced and submitted to the binner), micro-triangles per
-// frame, and the peak binned bytes of a wave — it must stay bounded as the dicing gets finer. And
-// the occlusion cull's depth pass of the base (patch_occlusion.h) alone, which adaptive dicing of a
-// convex base runs every frame.
+// frame, and the peak binned bytes of a wave — it must stay bounded as the dicing gets finer.
+// Adaptive frames draw in their occlusion passes (patch_occlusion.h), as knurl bench does.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -16,8 +15,6 @@
 #include "rasterizer/tile_resolve.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/scene_renderer.h"
-#include "techniques/patch_occlusion.h"
-#include "techniques/surface_geometry.h"
 
 namespace knurl::bench {
 namespace {
@@ -64,25 +61,6 @@ BENCHMARK(BM_DisplacementSphere)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.2);
-
-// The base's depth, reduced per block, for bench-sphere's camera. Arg: threads.
-void BM_OccluderDepth(benchmark::State& state) {
-  const Scene& scene = BenchSphere();
-  const SceneObject& object = scene.objects.front();
-  const SurfaceVertices vertices = BuildSurfaceVertices(*object.mesh, object.model);
-  const SceneRenderer scene_renderer(scene, RenderSettings{});
-  const glm::mat4 view_projection = scene_renderer.ViewProjection(0);
-  FrameBuffer scratch(scene_renderer.Width(), scene_renderer.Height());
-  Renderer renderer(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    const OccluderDepth occluder =
-        RenderOccluderDepth(renderer, scratch, vertices.positions, object.mesh->indices, view_projection);
-    benchmark::DoNotOptimize(&occluder);
-  }
-  state.counters["base_tris/s"] = benchmark::Counter(static_cast<double>(object.mesh->TriangleCount()),
-                                                     benchmark::Counter::kIsIterationInvariantRate);
-}
-BENCHMARK(BM_OccluderDepth)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace knurl::bench

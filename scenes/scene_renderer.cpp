@@ -21,8 +21,7 @@ struct SceneRenderer::ObjectDraw {
   Technique technique;
   DrawCommand command;
   float height_slope = -1.0f;  // displacement with a fixed height mip: HeightSlopeBound, for back-face culling
-  bool convex_base = false;    // displacement: IsConvexDisplacementBase, so its base may cull its patches
-  OccluderDepth occluder;      // adaptive displacement of a convex base: the base's depth this frame
+  DisplacedSurfaceSource* displaced = nullptr;  // geometry, when it is a displacement's
 };
 
 namespace {
@@ -133,9 +132,6 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     if (draw->technique == Technique::kDisplacement && HeightLodOf(object, settings) >= 0.0f) {
       draw->height_slope = HeightSlopeBound(*object.material.height);  // once: O(texels)
     }
-    if (draw->technique == Technique::kDisplacement) {
-      draw->convex_base = IsConvexDisplacementBase(draw->vertices, object.mesh->indices);  // once: O(n log n)
-    }
     draw->command.params = &draw->params;
     objects_.push_back(std::move(draw));
   }
@@ -187,8 +183,8 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     displacement.cull_back_faces = !shadow_pass && draw.command.state.cull == CullMode::kBack;
     if (shadow_pass) displacement.normals = DisplacementNormals::kNormalMap;  // the map is not read
     displacement.height_slope = draw.height_slope;
-    // OccluderFor leaves the occluder empty wherever the cull does not apply.
-    if (!shadow_pass && draw.occluder.Width() > 0) displacement.occluder = &draw.occluder;
+    // Uniform dicing dices every patch in view: it is bench-spec's D, the same work as llvmpipe's.
+    displacement.occlusion_passes = !shadow_pass && occlusion_passes_ && DicesAdaptively(object, settings_);
     const bool quads = displacement.uniform && !object.quad_patches.empty();
     return std::make_unique<DisplacedSurfaceSource>(
         draw.vertices, quads ? std::span<const uint32_t>() : std::span<const uint32_t>(object.mesh->indices),
@@ -260,17 +256,6 @@ void SceneRenderer::RenderShadowMap(Renderer& renderer) {
   shadow_view_.depth = shadow_depth_.data();
 }
 
-// Adaptive dicing of a convex base gets the base's depth, to skip the patches it hides
-// (patch_occlusion.h): at 1 px most of the far side of bench-sphere's patches, which no back-face
-// bound culls. Uniform dicing dices every patch: it is bench-spec's D, the same work as llvmpipe's.
-OccluderDepth SceneRenderer::OccluderFor(Renderer& renderer, size_t i, const glm::mat4& view_projection) {
-  const ObjectDraw& draw = *objects_[i];
-  if (!DicesAdaptively(scene_.objects[i], settings_) || !draw.convex_base || !draw.command.state.depth_test || !draw.command.state.depth_write) return {};
-  if (!occluder_frame_) occluder_frame_ = std::make_unique<FrameBuffer>(width_, height_);
-  return RenderOccluderDepth(renderer, *occluder_frame_, draw.vertices.positions, scene_.objects[i].mesh->indices,
-                             view_projection);
-}
-
 FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int frame,
                                  const Renderer::TileDone& tile_done, Renderer::TileColor tile_color) {
   for (const auto& draw : objects_) {
@@ -280,6 +265,15 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
   }
   if (settings_.shadows) RenderShadowMap(renderer);
   const glm::mat4 view_projection = ViewProjection(frame);
+  // Occlusion passes when a draw dices adaptively and every draw tests and writes depth, so that
+  // drawing some patches after the rest changes nothing but exact depth ties.
+  bool adaptive = false, all_depth = true;
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    const ObjectDraw& draw = *objects_[i];
+    adaptive = adaptive || (draw.technique == Technique::kDisplacement && DicesAdaptively(scene_.objects[i], settings_));
+    all_depth = all_depth && draw.command.state.depth_test && draw.command.state.depth_write;
+  }
+  occlusion_passes_ = adaptive && all_depth;
   std::vector<DrawCommand> commands;
   for (size_t i = 0; i < objects_.size(); ++i) {
     ObjectDraw& draw = *objects_[i];
@@ -287,8 +281,8 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
     draw.params.view_projection = view_projection;
     draw.params.shadow_map = settings_.shadows ? shadow_view_ : ShadowMapView{};
     if (draw.technique == Technique::kDisplacement) {
-      draw.occluder = OccluderFor(renderer, i, view_projection);
       draw.geometry = MakeGeometry(i, view_projection, width_, height_, 1.0f, false);
+      draw.displaced = static_cast<DisplacedSurfaceSource*>(draw.geometry.get());
       draw.command.geometry = draw.geometry.get();
     } else {
       // The vertices, varyings and tangent_lit stay where they are (rewritten in place above).
@@ -302,7 +296,13 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
   const ClearColor clear = settings_.output == OutputChannel::kColor && scene_.clear_color_top
                                ? ClearColor(*scene_.clear_color_top, scene_.clear_color)
                                : ClearColor(scene_.clear_color);
-  return renderer.RenderFrame(target, clear, commands, settings_.output, tile_done, tile_color);
+  if (!occlusion_passes_) return renderer.RenderFrame(target, clear, commands, settings_.output, tile_done, tile_color);
+  std::vector<DisplacedSurfaceSource*> displaced;
+  for (const auto& draw : objects_) {
+    if (draw->technique == Technique::kDisplacement) displaced.push_back(draw->displaced);  // 1 pass unless adaptive
+  }
+  return RenderInOcclusionPasses(renderer, target, clear, commands, displaced, settings_.output, tile_done, tile_color,
+                                 depth_so_far_);
 }
 
 }  // namespace knurl

@@ -61,9 +61,6 @@ class SceneRenderer {
                                                int height, float dice_scale, bool shadow_pass) const;
   std::unique_ptr<IndexedMeshSource> MakeMeshSource(size_t object, const glm::mat4& view_projection) const;
   void RenderShadowMap(Renderer& renderer);
-  // The depth of object `object`'s base mesh this frame where it may cull the object's patches
-  // (DisplacementSettings::occluder); empty otherwise.
-  OccluderDepth OccluderFor(Renderer& renderer, size_t object, const glm::mat4& view_projection);
 
   const Scene& scene_;
   RenderSettings settings_;
@@ -75,7 +72,8 @@ class SceneRenderer {
   std::map<std::tuple<const Texture*, bool, ExactSurface>, std::unique_ptr<MaxMipChain>> max_mips_;
   std::vector<std::unique_ptr<ObjectDraw>> objects_;
   std::unique_ptr<FrameBuffer> shadow_frame_;
-  std::unique_ptr<FrameBuffer> occluder_frame_;  // the image's size; its tiles are scratch tiles
+  bool occlusion_passes_ = false;  // this frame's adaptive displacements draw in passes
+  OccluderDepth depth_so_far_;     // the passes' depth so far, reused from frame to frame
   std::vector<float> shadow_depth_;
   ShadowMapView shadow_view_;
   TextureView flat_normal_;  // stands in for a missing normal map: (0.5, 0.5, 1)

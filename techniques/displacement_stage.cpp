@@ -122,10 +122,7 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
     settings_.height_slope = HeightSlopeBound(height);
   }
   if (settings_.normals == DisplacementNormals::kSurface) ComputeUvGradients();
-  if (settings_.occluder && settings_.occluder->Width() == viewport_width &&
-      settings_.occluder->Height() == viewport_height && OcclusionSound()) {
-    occluder_ = settings_.occluder;
-  }
+  if (settings_.occlusion_passes && eye_known_ && quads_.empty()) passes_ = kOcclusionPasses;
 }
 
 void DisplacedSurfaceSource::ComputeUvGradients() {
@@ -169,6 +166,12 @@ void DisplacedSurfaceSource::ComputeUvGradients() {
 }
 
 void DisplacedSurfaceSource::Prepare() {
+  if (planned_) {
+    if (pass_depth_) CullHiddenPatches(*pass_depth_);
+    pass_depth_ = nullptr;
+    return;
+  }
+  planned_ = true;
   const size_t triangle_patches = triangles_.size() / 3;
   plans_.resize(PatchCount());
   // Plans are independent of each other: planned in parallel (serial, planning was 2 % of
@@ -197,6 +200,69 @@ void DisplacedSurfaceSource::Prepare() {
                                "--dice-rate or a smaller image");
     }
   }
+  if (passes_ > 1) SplitPasses();
+}
+
+// Each pass should hold what hides the later ones: first the near half of what faces the eye (a
+// terrain's near hills), then the rest of it (its far hills, the far side of what the first pass
+// has drawn of a closed surface), then what faces away (a closed surface's far side). "Faces": the
+// flat triangle; "near": its centre at most the median distance of those in view (those the
+// frustum and back-face culls left) away.
+void DisplacedSurfaceSource::SplitPasses() {
+  std::vector<float> distance(plans_.size(), 0.0f);
+  std::vector<uint8_t> faces_eye(plans_.size(), 0);
+  std::vector<float> facing;
+  for (size_t patch = 0; patch < plans_.size(); ++patch) {
+    if (plans_[patch].cull == Cull::kFrustum || plans_[patch].cull == Cull::kBackFace) continue;
+    const glm::vec3 p0 = vertices_.positions[triangles_[3 * patch]];
+    const glm::vec3 p1 = vertices_.positions[triangles_[3 * patch + 1]];
+    const glm::vec3 p2 = vertices_.positions[triangles_[3 * patch + 2]];
+    faces_eye[patch] = glm::dot(glm::cross(p1 - p0, p2 - p0), eye_ - p0) > 0.0f;
+    distance[patch] = glm::length((p0 + p1 + p2) / 3.0f - eye_);
+    if (faces_eye[patch]) facing.push_back(distance[patch]);
+  }
+  float median = INFINITY;
+  if (!facing.empty()) {
+    const auto middle = facing.begin() + facing.size() / 2;
+    std::nth_element(facing.begin(), middle, facing.end());
+    median = *middle;
+  }
+  for (size_t patch = 0; patch < plans_.size(); ++patch) {
+    plans_[patch].pass = !faces_eye[patch] ? 2 : distance[patch] <= median ? 0 : 1;
+  }
+}
+
+// After the passes before, the depth buffer holds, at every pixel, a depth no later fragment passes
+// GL_LESS at unless it is nearer (depth only decreases; every draw of the sequence tests and writes
+// it). A patch whose prism (BoundOf: it holds every micro-vertex, so every micro-triangle, and its
+// nearest window depth is at a corner of it, z / w being linear-fractional) lies behind the
+// farthest depth of every block its pixels touch, by more than the rasterizer's rounding, draws
+// nothing, whatever the surface's shape.
+void DisplacedSurfaceSource::BeginPass(int pass, const OccluderDepth& depth) {
+  emitted_pass_ = pass;
+  const bool fits = depth.Width() == static_cast<int>(viewport_.x) && depth.Height() == static_cast<int>(viewport_.y);
+  pass_depth_ = pass < passes_ && fits ? &depth : nullptr;
+}
+
+void DisplacedSurfaceSource::CullHiddenPatches(const OccluderDepth& depth) {
+  const int pass = emitted_pass_;
+  std::vector<uint8_t> hidden(plans_.size(), 0);
+  ParallelForRanges(tbb::blocked_range<size_t>(0, plans_.size(), kPatchesPlannedPerTask),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t patch = range.begin(); patch != range.end(); ++patch) {
+                        if (plans_[patch].cull != Cull::kKept || plans_[patch].pass != pass) continue;
+                        const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1],
+                                               triangles_[3 * patch + 2]};
+                        hidden[patch] = HiddenBehind(c, BoundOf(c), depth);
+                      }
+                    });
+  for (size_t patch = 0; patch < plans_.size(); ++patch) {
+    if (!hidden[patch]) continue;
+    PatchPlan& plan = plans_[patch];
+    plan.cull = Cull::kOccluded;
+    ++occluded_;
+    micro_triangles_ -= PatternTriangleCount({plan.outer[0], plan.outer[1], plan.outer[2]}, plan.inner);
+  }
 }
 
 DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t patch) const {
@@ -210,8 +276,6 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t pa
     plan.cull = Cull::kFrustum;
   } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
     plan.cull = Cull::kBackFace;
-  } else if (occluder_ && HiddenByBase(c, bound)) {
-    plan.cull = Cull::kOccluded;
   }
   return plan;
 }
@@ -304,51 +368,10 @@ bool DisplacedSurfaceSource::CulledByFrustum(std::span<const uint32_t> corners, 
   return outside_all != 0;
 }
 
-bool DisplacedSurfaceSource::OcclusionSound() const {
-  if (!eye_known_ || !quads_.empty() || std::min(settings_.bias, settings_.scale + settings_.bias) < 0.0f) return false;
-  // Every prism (BoundOf, t in [0, reach]) lies within `shell` of the base solid K.
-  float shell = 0.0f;
-  float eye_distance = -INFINITY;  // a lower bound of the eye's distance from K: its farthest face plane
-  for (size_t t = 0; t + 2 < triangles_.size(); t += 3) {
-    const std::span<const uint32_t> corners = triangles_.subspan(t, 3);
-    const PatchBound bound = BoundOf(corners);
-    if (!bound.valid) return false;
-    shell = std::max(shell, bound.reach);
-    const glm::vec3 p0 = vertices_.positions[corners[0]];
-    const glm::vec3 m = glm::cross(vertices_.positions[corners[1]] - p0, vertices_.positions[corners[2]] - p0);
-    const float area2 = glm::length(m);
-    if (area2 > 0.0f) eye_distance = std::max(eye_distance, glm::dot(m, eye_ - p0) / area2);  // collapsed: no plane
-  }
-  if (!(eye_distance > shell)) return false;
-  // The near plane (clip z + w = 0) is affine: beyond it at both ends of every corner's reach, so
-  // for every prism.
-  const glm::vec4 near_plane = glm::row(view_projection_, 2) + glm::row(view_projection_, 3);
-  for (size_t i = 0; i < vertices_.positions.size(); ++i) {
-    const float* v = vertices_.varyings.data() + i * kSurfaceVaryingCount;
-    const glm::vec3 n(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
-    for (const glm::vec3& q : {vertices_.positions[i], vertices_.positions[i] + n * shell}) {
-      if (!(glm::dot(near_plane, glm::vec4(q, 1.0f)) > 0.0f)) return false;
-    }
-  }
-  return true;
-}
-
-// Occlusion by the base (patch_occlusion.h). Let K be the convex solid the base bounds (the caller
-// checked IsConvexDisplacementBase), every displacement d >= 0 along the unit normals. A micro-vertex
-// of patch F is q = s + t nu with s on F and nu.n_F > 0 (every corner normal points out of F; for a
-// face collapsed to a point or a segment, out of a neighbour's plane through it), so it lies in F's
-// outer half-space, and so does every micro-triangle of F: moving the micro-vertices
-// from their flat positions (the base itself) out to q, the micro-mesh never meets K's interior,
-// and it winds once around each interior point X, as the base does. The eye lies farther from K
-// than any prism (OcclusionSound), so it winds zero times: the segment from the eye to X crosses
-// the micro-mesh, entering, i.e. through a front-facing micro-triangle, which is beyond the near
-// plane (OcclusionSound) and inside the pixel. Take a pixel whose ray first meets the base at
-// depth z_b and enters K there, X just after; any micro-triangle of this patch covering the pixel
-// lies in the patch's prism, at depth >= the prism's nearest z_min > z_b: the front-facing one,
-// nearer than X, hides it under GL_LESS. That front triangle's own patch is never culled so: its
-// prism reaches nearer than X, within the margin of z_b. The neighbouring pixels OccluderDepth::Hides
-// also tests keep away the silhouette, where a ray meets the base without entering K.
-bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3], const PatchBound& bound) const {
+// The prism's projection (all its points are beyond the eye plane, so it is the hull of its corners'
+// projections) bounds the pixels its micro-triangles may cover.
+bool DisplacedSurfaceSource::HiddenBehind(const uint32_t (&c)[3], const PatchBound& bound,
+                                          const OccluderDepth& depth) const {
   if (!bound.valid) return false;
   float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, nearest = INFINITY;
   for (int i = 0; i < 3; ++i) {
@@ -361,7 +384,7 @@ bool DisplacedSurfaceSource::HiddenByBase(const uint32_t (&c)[3], const PatchBou
       nearest = std::min(nearest, clip.z / clip.w * 0.5f + 0.5f);
     }
   }
-  return occluder_->Hides(x0, y0, x1, y1, nearest);
+  return depth.Hides(x0, y0, x1, y1, nearest);
 }
 
 namespace {
@@ -492,7 +515,7 @@ float ReferenceMapCondition(const glm::vec3& p0, const glm::vec3& p1, const glm:
 void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
   const size_t end = std::min(PatchCount(), (chunk + 1) * patches_per_chunk_);
   for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
-    if (plans_[patch].cull != Cull::kKept) continue;
+    if (plans_[patch].cull != Cull::kKept || plans_[patch].pass != emitted_pass_) continue;
     DicePatch(patch, tls_vertices, tls_triangles);
     sink.AddIndexed(tls_vertices, tls_triangles);
   }

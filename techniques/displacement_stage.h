@@ -6,7 +6,7 @@
 // Shared edges are diced identically and their vertices computed in a canonical order, so the
 // displaced mesh is crack-free bit for bit. Patches are diced chunk by chunk, straight into the
 // binner: memory stays bounded however fine the dicing. Before any dicing, Prepare() plans every
-// patch (frustum, back-face and occlusion culling with conservative bounds, edge levels) and refuses a draw
+// patch (frustum and back-face culling with conservative bounds, edge levels) and refuses a draw
 // whose micro-triangle count exceeds the cap, so a too-fine request fails at once instead of
 // running for hours.
 #pragma once
@@ -54,11 +54,11 @@ struct DisplacementSettings {
   // can face the eye. Needs a fixed height_lod (see CulledAsBackFacing) and a perspective view.
   bool cull_back_faces = false;
   float height_slope = -1.0f;  // HeightSlopeBound(height), if known; < 0: computed when needed
-  // The depth of the patches' own base mesh in this view at the viewport's size (patch_occlusion.h),
-  // only where the caller has checked IsConvexDisplacementBase on it: skip triangle patches it hides. Used only with
-  // displacement along the normal (scale + bias and bias >= 0), the eye outside the displaced
-  // shell and the shell wholly beyond the near plane; the draw must test and write depth.
-  const OccluderDepth* occluder = nullptr;
+  // Occlusion culling in passes (any base; triangle patches, a perspective view): the patches are
+  // drawn in kOcclusionPasses frames over the same tiles, nearest first (SplitPasses), and each
+  // pass skips the patches the depth of those before hides (BeginPass). Only for a draw that tests
+  // and writes depth in a sequence of frames whose every draw does (Renderer::TileContinuity).
+  bool occlusion_passes = false;
 };
 
 // Bound on |grad h| of the bilinear (and trilinear) height over uv, in height units per UV unit,
@@ -83,6 +83,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   int VaryingCount() const override { return kSurfaceVaryingCount; }
   // Plans every patch (culling, edge levels; in parallel) and counts the micro-triangles; throws
   // std::runtime_error naming the cap as soon as the count passes settings.max_micro_triangles.
+  // Plans once: later calls (the later passes' frames) keep the plans, and after BeginPass skip the
+  // pass's patches its depth hides.
   void Prepare() override;
   size_t ChunkCount() const override;
   void EmitChunk(size_t chunk, Binner& sink) const override;
@@ -91,6 +93,15 @@ class DisplacedSurfaceSource final : public GeometrySource {
   // first, then quads), whether or not it is culled: what EmitChunk bins for it. Needs Prepare().
   void DicePatch(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
   size_t PatchCount() const { return triangles_.size() / 3 + quads_.size() / 4; }
+
+  // settings.occlusion_passes: how many frames the draw takes (1: no passes apply, it draws all in
+  // the first), and, after the frames of passes 0 .. pass - 1, the start of pass `pass` (> 0): the
+  // source emits that pass's patches from now on, skipping (at the next Prepare, which the frame
+  // calls in its threads) those behind `depth`: the frame's depth so far, reduced per block, at the
+  // viewport's size, which must outlive that call.
+  static constexpr int kOcclusionPasses = 3;
+  int Passes() const { return passes_; }
+  void BeginPass(int pass, const OccluderDepth& depth);
 
   // After Prepare(): micro-triangles the draw dices, and patches skipped by each cull.
   size_t MicroTriangleCount() const { return micro_triangles_; }
@@ -108,7 +119,12 @@ class DisplacedSurfaceSource final : public GeometrySource {
     std::array<uint8_t, 3> outer;  // levels of edges 0-1, 1-2, 2-0 (quads: unused)
     uint8_t inner;                 // inner level (quads: the level)
     Cull cull;
+    uint8_t pass = 0;              // occlusion passes: the one that draws the patch
   };
+  // settings.occlusion_passes: each patch's pass.
+  void SplitPasses();
+  // BeginPass's cull: the emitted pass's kept patches behind `depth`.
+  void CullHiddenPatches(const OccluderDepth& depth);
   PatchPlan PlanTriangle(size_t patch) const;
   PatchPlan PlanQuad(size_t patch) const;
   void DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
@@ -123,9 +139,9 @@ class DisplacedSurfaceSource final : public GeometrySource {
   PatchBound BoundOf(std::span<const uint32_t> corners) const;
   bool CulledByFrustum(std::span<const uint32_t> corners, const PatchBound& bound) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
-  // Whether settings.occluder may cull this view's patches (see DisplacementSettings::occluder).
-  bool OcclusionSound() const;
-  bool HiddenByBase(const uint32_t (&corners)[3], const PatchBound& bound) const;
+  // Whether every pixel the patch's prism may cover (and its neighbours) lies in a block of `depth`
+  // nearer than the prism by OccluderDepth::kMargin.
+  bool HiddenBehind(const uint32_t (&corners)[3], const PatchBound& bound, const OccluderDepth& depth) const;
   bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
   // Adaptive: from the patch's projected area, at most the longest edge's level.
@@ -180,7 +196,10 @@ class DisplacedSurfaceSource final : public GeometrySource {
   // DisplacementNormals::kSurface: per vertex, the surface gradients of u and v (world units^-1).
   std::vector<glm::vec3> grad_u_, grad_v_;
   std::vector<PatchPlan> plans_;
-  const OccluderDepth* occluder_ = nullptr;  // settings.occluder where OcclusionSound()
+  bool planned_ = false;
+  int passes_ = 1;        // kOcclusionPasses where settings.occlusion_passes applies (SplitPasses)
+  int emitted_pass_ = 0;
+  const OccluderDepth* pass_depth_ = nullptr;  // BeginPass's, until the next Prepare
   size_t micro_triangles_ = 0, frustum_culled_ = 0, back_face_culled_ = 0, occluded_ = 0;
 };
 

@@ -1,8 +1,8 @@
 // Back-face culling before dicing (DisplacedSurfaceSource::CulledAsBackFacing): a patch is skipped
 // only when the rasterizer would drop every micro-triangle it makes, checked triangle by triangle
 // with the rasterizer's own setup and image by image (with and without the cull, bit for bit), and
-// it skips a measurable share of a gently displaced sphere. The occlusion cull by the base
-// (patch_occlusion.h), image by image, and where it must stand aside. Also the micro-triangle cap.
+// it skips a measurable share of a gently displaced sphere. The occlusion passes (patch_occlusion.h),
+// image by image, on convex and other surfaces. Also the micro-triangle cap.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -10,7 +10,6 @@
 #include <numbers>
 
 #include "rasterizer/frame_buffer.h"
-#include "rasterizer/depth_only.h"
 #include "rasterizer/renderer.h"
 #include "rasterizer/resolve.h"
 #include "rasterizer/triangle_setup.h"
@@ -122,17 +121,34 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
   patches = source.PatchCount();
 }
 
-// Every micro-vertex of the patches `culling` skips and `plain` dices lies behind the base's depth
-// at its pixel (base: the depth of its triangles, no culling), or off screen. Returns the vertices checked.
-size_t CheckOccludedPatchesLieBehindBase(const DisplacedSurfaceSource& plain, const DisplacedSurfaceSource& culling,
-                                         const SurfaceVertices& vertices, std::span<const uint32_t> triangles,
-                                         const glm::mat4& view_projection) {
-  IndexedMeshSource base(vertices.positions, {}, 0, triangles, view_projection);
-  DrawCommand draw{&base, DepthOnlyShader(), nullptr, {}};
-  draw.state.cull = CullMode::kNone;
+// The draw of `source` in its occlusion passes (patch_occlusion.h), as RenderPositions renders it.
+std::vector<glm::vec4> RenderPositionsInPasses(DisplacedSurfaceSource& source) {
   FrameBuffer frame(kSize, kSize);
+  const DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
+  DisplacedSurfaceSource* const displaced[] = {&source};
+  Renderer renderer(2);
+  OccluderDepth depth_so_far;
+  RenderInOcclusionPasses(renderer, frame, glm::vec4(0.0f), {&draw, 1}, displaced, OutputChannel::kColor, {},
+                          Renderer::TileColor::kFloatPlanes, depth_so_far);
+  std::vector<glm::vec4> out(kSize * kSize);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) out[y * kSize + x] = frame.ColorAt(x, y);
+  }
+  return out;
+}
+
+// The frame's depth with every patch drawn.
+std::vector<float> RenderDepth(GeometrySource& source) {
+  FrameBuffer frame(kSize, kSize);
+  const DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
   Renderer(2).RenderFrame(frame, glm::vec4(0.0f), {&draw, 1});
-  const std::vector<float> depth = ResolveDepth(frame);
+  return ResolveDepth(frame);
+}
+
+// Every micro-vertex of the patches `culling` skipped and `plain` dices lies behind `depth` (the
+// frame's, every patch drawn) at its pixel, or off screen. Returns the vertices checked.
+size_t CheckOccludedPatchesLieBehind(const DisplacedSurfaceSource& plain, const DisplacedSurfaceSource& culling,
+                                     const std::vector<float>& depth) {
   std::vector<ClipVertex> micro;
   std::vector<uint32_t> micro_triangles;
   size_t checked = 0, in_front = 0;
@@ -207,54 +223,55 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("patches a convex base hides are skipped, and the image is the same bit for bit",
+TEST_CASE("patches the occlusion passes skip lie behind what the passes before drew, and the image is the same "
+          "bit for bit",
           "[displacement][culling][occlusion]") {
   const Texture bumps = GentleBumps();
   const Mesh sphere = MakeUvSphere(1.0f, 48, 24, {2, 1});
-  const SurfaceVertices vertices = BuildSurfaceVertices(sphere, glm::mat4(1.0f));
-  REQUIRE(IsConvexDisplacementBase(vertices, sphere.indices));
+  const Mesh torus = MakeTorus(1.0f, 0.4f, 48, 24, {4, 1});
   struct OcclusionCase {
     const char* name;
+    const Mesh& mesh;
     glm::mat4 view_projection;
     float scale;
-    bool culls;
+    double min_occluded_share;  // of all patches
   };
   const glm::mat4 wide_near = glm::perspective(glm::radians(60.0f), 1.0f, 0.36f, 50.0f);
+  // Measured: outside 865 of 2304 patches occluded, close up 1327, the eye inside the shell 31, the
+  // near plane cutting it 1106, the torus 680.
   const OcclusionCase cases[] = {
-      {"outside", View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.08f, true},
+      {"outside", sphere, View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f), 0.08f, 0.2},
       // Bumps tall enough to rise beyond the silhouette from patches well behind it.
-      {"close up, tall bumps", View({0.0f, 0.6f, 2.2f}, {0.0f, 0.2f, 0.0f}, 60.0f), 0.4f, true},
-      // The eye within reach of the bumps: the displaced shell may wind around it.
-      {"the eye inside the shell", View({0.0f, 0.0f, 1.05f}, {0.0f, 0.0f, 0.0f}, 100.0f), 0.08f, false},
-      // The near plane cuts the front of the shell open, uncovering the inside.
-      {"the near plane cuts the shell",
-       wide_near * glm::lookAt(glm::vec3(0.0f, 0.0f, 1.4f), glm::vec3(0.0f), glm::vec3(0, 1, 0)), 0.08f, false},
+      {"close up, tall bumps", sphere, View({0.0f, 0.6f, 2.2f}, {0.0f, 0.2f, 0.0f}, 60.0f), 0.4f, 0.2},
+      // The eye within reach of the bumps, and the near plane cutting the shell open: no convexity
+      // is assumed, so these may cull too.
+      {"the eye inside the shell", sphere, View({0.0f, 0.0f, 1.05f}, {1.0f, 0.0f, 0.6f}, 100.0f), 0.08f, 0.0},
+      {"the near plane cuts the shell", sphere,
+       wide_near * glm::lookAt(glm::vec3(0.0f, 0.0f, 1.4f), glm::vec3(0.0f), glm::vec3(0, 1, 0)), 0.08f, 0.0},
+      // Not convex: the ring's near side hides parts of its far side.
+      {"a torus from above", torus, View({0.0f, 2.2f, 2.2f}, glm::vec3(0.0f), 55.0f), 0.08f, 0.2},
   };
   for (const OcclusionCase& c : cases) {
+    const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
     DisplacementSettings settings;
     settings.scale = c.scale;
     settings.dice_rate = 1.5f;
     settings.cull_back_faces = true;
-    DisplacedSurfaceSource plain(vertices, sphere.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
-    Renderer renderer(2);
-    FrameBuffer scratch(kSize, kSize);
-    const OccluderDepth occluder =
-        RenderOccluderDepth(renderer, scratch, vertices.positions, sphere.indices, c.view_projection);
-    settings.occluder = &occluder;
-    DisplacedSurfaceSource culling(vertices, sphere.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
-    const auto [covered, differ] = CompareRenders(plain, culling);
-    INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; "
-                << culling.OccludedPatches() << " of " << culling.PatchCount() << " patches occluded");
+    DisplacedSurfaceSource plain(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    settings.occlusion_passes = true;
+    DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
+    const std::vector<glm::vec4> reference = RenderPositions(plain), passes = RenderPositionsInPasses(culling);
+    int covered = 0, differ = 0;
+    for (size_t i = 0; i < reference.size(); ++i) covered += reference[i] != glm::vec4(0.0f), differ += reference[i] != passes[i];
+    INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; " << culling.OccludedPatches()
+                << " of " << culling.PatchCount() << " patches occluded, " << culling.BackFaceCulledPatches()
+                << " back-facing");
+    CHECK(culling.Passes() == DisplacedSurfaceSource::kOcclusionPasses);
     CHECK(differ == 0);
-    const size_t checked = CheckOccludedPatchesLieBehindBase(plain, culling, vertices, sphere.indices, c.view_projection);
-    if (c.culls) {
-      CHECK(checked > 5000);  // measured: 8634 outside, 8870 close up
-      CHECK(covered > 2000);
-      // Measured: outside 668 of 2304 (29 %), close up 691 (30 %).
-      CHECK(culling.OccludedPatches() * 5 > culling.PatchCount());
-    } else {
-      CHECK(culling.OccludedPatches() == 0);
-    }
+    CHECK(covered > 2000);
+    const size_t checked = CheckOccludedPatchesLieBehind(plain, culling, RenderDepth(plain));
+    CHECK(static_cast<double>(culling.OccludedPatches()) >= c.min_occluded_share * culling.PatchCount());
+    if (c.min_occluded_share > 0.0) CHECK(checked > 5000);
   }
 }
 
