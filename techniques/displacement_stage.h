@@ -139,8 +139,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   PatchBound BoundOf(std::span<const uint32_t> corners) const;
   bool CulledByFrustum(std::span<const uint32_t> corners, const PatchBound& bound) const;
   bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
-  // Whether every pixel the patch's prism may cover (and its neighbours) lies in a block of `depth`
-  // nearer than the prism by OccluderDepth::kMargin.
+  // Whether every block of `depth` holding a pixel the patch's prism may cover (OccluderDepth::Hides)
+  // is nearer than the prism by OccluderDepth::kMargin.
   bool HiddenBehind(const uint32_t (&corners)[3], const PatchBound& bound, const OccluderDepth& depth) const;
   bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
