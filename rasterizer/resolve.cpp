@@ -13,8 +13,6 @@ namespace {
 
 // Linear values quantised to 12 bits map to sRGB bytes through a table: exact to the byte for the
 // UNORM8 result except within 1/8192 of a rounding boundary.
-constexpr int kSrgbTableBits = 12;
-
 std::array<uint8_t, (1 << kSrgbTableBits) + 1> BuildSrgbTable() {
   std::array<uint8_t, (1 << kSrgbTableBits) + 1> table{};
   for (size_t i = 0; i < table.size(); ++i) {
@@ -47,10 +45,14 @@ void ForEachPixel(const FrameBuffer& frame, PerPixel per_pixel) {
 
 }  // namespace
 
-uint8_t LinearToSrgb8(float linear) {
+const uint8_t* SrgbTable() {
   static const auto table = BuildSrgbTable();
+  return table.data();
+}
+
+uint8_t LinearToSrgb8(float linear) {
   const float c = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f;
-  return table[static_cast<size_t>(c * (1 << kSrgbTableBits) + 0.5f)];
+  return SrgbTable()[static_cast<size_t>(c * (1 << kSrgbTableBits) + 0.5f)];
 }
 
 std::vector<uint8_t> ResolveRgba8(const FrameBuffer& frame, Encoding8 encoding) {

@@ -25,6 +25,11 @@ inline uint8_t ToUnorm8(float v) {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
   return static_cast<uint8_t>(c * 255.0f + 0.5f);
 }
+// OpenGL's sRGB encoding to UNORM8, through a table: entry i of SrgbTable() encodes linear
+// i / 2^kSrgbTableBits, and LinearToSrgb8(v) is entry (clamp(v, 0, 1) * 2^kSrgbTableBits + 0.5)
+// truncated, NaN as 0 (the tile resolve's SIMD form looks up the same entries).
+constexpr int kSrgbTableBits = 12;
+const uint8_t* SrgbTable();  // 2^kSrgbTableBits + 1 entries
 uint8_t LinearToSrgb8(float linear);
 
 }  // namespace knurl

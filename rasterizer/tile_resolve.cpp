@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "rasterizer/tile_resolve.cpp"
@@ -25,6 +26,27 @@ struct PlaneWords {
   HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> operator()(D d, size_t offset) const {
     return Rgba8Words(d, hn::Load(d, color + offset), hn::Load(d, color + kPixelsPerTile + offset),
                       hn::Load(d, color + 2 * kPixelsPerTile + offset), hn::Load(d, color + 3 * kPixelsPerTile + offset));
+  }
+};
+// sRGB: red, green and blue through LinearToSrgb8's table (widened to 32-bit entries, which the
+// gathers read), alpha as PlaneWords converts it. clamp * 2^12 is exact, so the multiply-add rounds
+// once, as LinearToSrgb8's multiply and add do.
+struct SrgbWords {
+  const float* HWY_RESTRICT color;
+  const int32_t* HWY_RESTRICT table;
+  template <class D>
+  HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> operator()(D d, size_t offset) const {
+    const hn::RebindToSigned<D> di;
+    const hn::RebindToUnsigned<D> du;
+    const auto encode = [&](const float* plane) {
+      const auto v = hn::Load(d, plane + offset);
+      const auto clamped = hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(d)), v), hn::Set(d, 1.0f));
+      const auto entry = TruncateInRange(d, hn::MulAdd(clamped, hn::Set(d, static_cast<float>(1 << kSrgbTableBits)), hn::Set(d, 0.5f)));
+      return hn::BitCast(du, hn::GatherIndex(di, table, entry));
+    };
+    return hn::Or(hn::Or(encode(color), hn::ShiftLeft<8>(encode(color + kPixelsPerTile))),
+                  hn::Or(hn::ShiftLeft<16>(encode(color + 2 * kPixelsPerTile)),
+                         hn::ShiftLeft<24>(ToUnorm8(d, hn::Load(d, color + 3 * kPixelsPerTile + offset)))));
   }
 };
 struct StoredWords {
@@ -179,6 +201,10 @@ void ResolveTileLinear(const float* HWY_RESTRICT color, const TileRect& rect, in
                        uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   ResolveTileWords(PlaneWords{color}, rect, image_width, rgba, uniform_rows);
 }
+void ResolveTileSrgb(const float* HWY_RESTRICT color, const int32_t* HWY_RESTRICT table, const TileRect& rect,
+                     int image_width, uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
+  ResolveTileWords(SrgbWords{color, table}, rect, image_width, rgba, uniform_rows);
+}
 void ResolveTileStoredWords(const uint32_t* HWY_RESTRICT words, const TileRect& rect, int image_width,
                             uint8_t* HWY_RESTRICT rgba, bool uniform_rows) {
   ResolveTileWords(StoredWords{words}, rect, image_width, rgba, uniform_rows);
@@ -192,6 +218,7 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(ResolveTileLinear);
 HWY_EXPORT(ResolveTileStoredWords);
+HWY_EXPORT(ResolveTileSrgb);
 
 void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_width, Encoding8 encoding,
                       uint8_t* rgba, bool uniform_rows) {
@@ -199,21 +226,8 @@ void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_w
     HWY_DYNAMIC_DISPATCH(ResolveTileLinear)(tile_color, rect, image_width, rgba, uniform_rows);
     return;
   }
-  // sRGB goes through the encoding table, per channel (not on the benchmark path).
-  const size_t row_bytes = static_cast<size_t>(image_width) * 4;
-  for (int y = 0; y < rect.height; ++y) {
-    uint8_t* row = rgba + static_cast<size_t>(rect.y0 + y) * row_bytes + static_cast<size_t>(rect.x0) * 4;
-    for (int x = 0; x < rect.width; ++x) {
-      uint8_t* p = row + 4 * x;
-      if (uniform_rows && x > 0) {
-        std::memcpy(p, row, 4);
-        continue;
-      }
-      const int o = SwizzledPixelOffset(x, y);
-      for (int c = 0; c < 3; ++c) p[c] = LinearToSrgb8(tile_color[c * kPixelsPerTile + o]);
-      p[3] = ToUnorm8(tile_color[3 * kPixelsPerTile + o]);
-    }
-  }
+  static const std::vector<int32_t> table(SrgbTable(), SrgbTable() + (1 << kSrgbTableBits) + 1);
+  HWY_DYNAMIC_DISPATCH(ResolveTileSrgb)(tile_color, table.data(), rect, image_width, rgba, uniform_rows);
 }
 
 void ResolveFinishedTile(const FinishedTile& tile, const TileRect& rect, int image_width, Encoding8 encoding,

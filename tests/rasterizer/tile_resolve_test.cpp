@@ -1,5 +1,5 @@
 // The tile resolve (rasterizer/tile_resolve.h) equals OpenGL's per-pixel UNORM8 conversion of the
-// swizzled float tile on every SIMD target, and a tile of RGBA8 words (ResolveFinishedTile) resolves
+// swizzled float tile on every SIMD target (and its sRGB form LinearToSrgb8 pixel by pixel), and a tile of RGBA8 words (ResolveFinishedTile) resolves
 // to the same image: whole-width tiles on 64-byte rows (streamed on AVX-512 and AVX2), partial
 // tiles, rows off the line alignment and uniform rows, writing no byte outside the tile.
 #include <catch2/catch.hpp>
@@ -56,16 +56,18 @@ std::vector<uint32_t, CacheLineAllocator<uint32_t>> Words(const TileColor& color
   return words;
 }
 
-// The image `image_width` x `rows` with the tile at `rect` resolved as OpenGL would, every other
-// byte kUntouched.
-std::vector<uint8_t> Expected(const TileColor& color, const TileRect& rect, int image_width, int rows) {
+// The image `image_width` x `rows` with the tile at `rect` resolved as OpenGL would (sRGB: red,
+// green and blue by LinearToSrgb8, one pixel at a time), every other byte kUntouched.
+std::vector<uint8_t> Expected(const TileColor& color, const TileRect& rect, int image_width, int rows,
+                              Encoding8 encoding = Encoding8::kLinear) {
   std::vector<uint8_t> image(static_cast<size_t>(image_width) * rows * 4, kUntouched);
   for (int y = 0; y < rect.height; ++y) {
     for (int x = 0; x < rect.width; ++x) {
       const int o = SwizzledPixelOffset(x, y);
       for (int c = 0; c < 4; ++c) {
+        const float v = color[c * kPixelsPerTile + o];
         image[(static_cast<size_t>(rect.y0 + y) * image_width + rect.x0 + x) * 4 + c] =
-            ToUnorm8(color[c * kPixelsPerTile + o]);
+            encoding == Encoding8::kSrgb && c < 3 ? LinearToSrgb8(v) : ToUnorm8(v);
       }
     }
   }
@@ -113,6 +115,31 @@ TEST_CASE("the tile resolve equals the per-pixel UNORM8 conversion on every targ
         CHECK(storage[expected.size() + c.misalign] == kUntouched);  // nothing written past the image
       }
     });
+  }
+}
+
+TEST_CASE("the sRGB tile resolve equals LinearToSrgb8 pixel by pixel on every target", "[resolve][simd]") {
+  // Every table entry's neighbourhood: values just below, at and above each entry's midpoint.
+  TileColor ramp = RandomTile(5);
+  for (int o = 0; o < kPixelsPerTile; ++o) {
+    const float entry = static_cast<float>(o) / kPixelsPerTile;
+    ramp[o] = entry + 0.5f / (1 << kSrgbTableBits);
+    ramp[kPixelsPerTile + o] = std::nextafter(ramp[o], 0.0f);
+  }
+  const TileColor random = RandomTile(6), uniform = UniformRows(random);
+  constexpr int kWidth = 192, kRows = 130;
+  const TileRect whole{64, 0, 64, 64}, partial{128, 64, 40, 64};
+  const TileColor* const colors[] = {&ramp, &random, &uniform};
+  for (const TileColor* color : colors) {
+    for (const TileRect& rect : {whole, partial}) {
+      const bool uniform_rows = color == &uniform;
+      const std::vector<uint8_t> expected = Expected(*color, rect, kWidth, kRows, Encoding8::kSrgb);
+      ForEachTarget([&] {
+        Rgba8Image image(expected.size(), kUntouched);
+        ResolveTileRgba8(color->data(), rect, kWidth, Encoding8::kSrgb, image.data(), uniform_rows);
+        CHECK(std::vector<uint8_t>(image.begin(), image.end()) == expected);
+      });
+    }
   }
 }
 
