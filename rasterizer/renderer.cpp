@@ -208,8 +208,7 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       }
       if (last != chunks.size()) return;
       const bool never_reached = !scratch && pending[tile];
-      // Read from `target` afterwards: it must hold the clear. Kept: the next frame clears it if need be.
-      if (never_reached && !tile_done && !continuity.keep) clear_storage(tile, tile_y0);
+      if (never_reached && !tile_done) clear_storage(tile, tile_y0);  // read from `target` afterwards
       if (!tile_done) return;
       if (never_reached) scratch = &scratch_holding_clear(tile_y0);
       FinishedTile finished;
