@@ -60,11 +60,15 @@ std::vector<glm::vec4> RenderPositions(GeometrySource& source) {
 struct RenderDifference {
   int covered, differ;
 };
-RenderDifference CompareRenders(GeometrySource& reference, GeometrySource& culled) {
-  const std::vector<glm::vec4> a = RenderPositions(reference), b = RenderPositions(culled);
+RenderDifference Compare(const std::vector<glm::vec4>& reference, const std::vector<glm::vec4>& culled) {
   RenderDifference d{0, 0};
-  for (size_t i = 0; i < a.size(); ++i) d.covered += a[i] != glm::vec4(0.0f), d.differ += a[i] != b[i];
+  for (size_t i = 0; i < reference.size(); ++i) {
+    d.covered += reference[i] != glm::vec4(0.0f), d.differ += reference[i] != culled[i];
+  }
   return d;
+}
+RenderDifference CompareRenders(GeometrySource& reference, GeometrySource& culled) {
+  return Compare(RenderPositions(reference), RenderPositions(culled));
 }
 
 struct CullCase {
@@ -260,9 +264,7 @@ TEST_CASE("patches the occlusion passes skip lie behind what the passes before d
     DisplacedSurfaceSource plain(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
     settings.occlusion_passes = true;
     DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, settings, c.view_projection, kSize, kSize);
-    const std::vector<glm::vec4> reference = RenderPositions(plain), passes = RenderPositionsInPasses(culling);
-    int covered = 0, differ = 0;
-    for (size_t i = 0; i < reference.size(); ++i) covered += reference[i] != glm::vec4(0.0f), differ += reference[i] != passes[i];
+    const auto [covered, differ] = Compare(RenderPositions(plain), RenderPositionsInPasses(culling));
     INFO(c.name << ": " << differ << " pixels differ among " << covered << " covered; " << culling.OccludedPatches()
                 << " of " << culling.PatchCount() << " patches occluded, " << culling.BackFaceCulledPatches()
                 << " back-facing");
