@@ -6,8 +6,6 @@
 #include <string>
 #include <unordered_map>
 
-#include <glm/gtc/matrix_access.hpp>
-
 #include "rasterizer/parallel_loop.h"
 #include "techniques/height_points.h"
 #include "techniques/micro_vertex_displacement.h"
@@ -183,12 +181,11 @@ void DisplacedSurfaceSource::Prepare() {
                                                                  : PlanQuad(patch - triangle_patches);
                       }
                     });
-  micro_triangles_ = frustum_culled_ = back_face_culled_ = occluded_ = 0;
+  micro_triangles_ = frustum_culled_ = back_face_culled_ = 0;
   for (size_t patch = 0; patch < plans_.size(); ++patch) {
     const PatchPlan& plan = plans_[patch];
     frustum_culled_ += plan.cull == Cull::kFrustum;
     back_face_culled_ += plan.cull == Cull::kBackFace;
-    occluded_ += plan.cull == Cull::kOccluded;
     if (plan.cull != Cull::kKept) continue;
     micro_triangles_ += patch < triangle_patches
                             ? PatternTriangleCount({plan.outer[0], plan.outer[1], plan.outer[2]}, plan.inner)
