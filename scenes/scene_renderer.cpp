@@ -135,6 +135,15 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     draw->command.params = &draw->params;
     objects_.push_back(std::move(draw));
   }
+  // Occlusion passes when a draw dices adaptively and every draw tests and writes depth, so that
+  // drawing some patches after the rest changes nothing but exact depth ties.
+  bool adaptive = false, all_depth = true;
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    const ObjectDraw& draw = *objects_[i];
+    adaptive = adaptive || (draw.technique == Technique::kDisplacement && DicesAdaptively(scene.objects[i], settings));
+    all_depth = all_depth && draw.command.state.depth_test && draw.command.state.depth_write;
+  }
+  occlusion_passes_ = adaptive && all_depth;
 }
 
 SceneRenderer::~SceneRenderer() = default;
@@ -265,15 +274,6 @@ FrameStats SceneRenderer::Render(Renderer& renderer, FrameBuffer& target, int fr
   }
   if (settings_.shadows) RenderShadowMap(renderer);
   const glm::mat4 view_projection = ViewProjection(frame);
-  // Occlusion passes when a draw dices adaptively and every draw tests and writes depth, so that
-  // drawing some patches after the rest changes nothing but exact depth ties.
-  bool adaptive = false, all_depth = true;
-  for (size_t i = 0; i < objects_.size(); ++i) {
-    const ObjectDraw& draw = *objects_[i];
-    adaptive = adaptive || (draw.technique == Technique::kDisplacement && DicesAdaptively(scene_.objects[i], settings_));
-    all_depth = all_depth && draw.command.state.depth_test && draw.command.state.depth_write;
-  }
-  occlusion_passes_ = adaptive && all_depth;
   std::vector<DrawCommand> commands;
   for (size_t i = 0; i < objects_.size(); ++i) {
     ObjectDraw& draw = *objects_[i];

@@ -72,7 +72,7 @@ class SceneRenderer {
   std::map<std::tuple<const Texture*, bool, ExactSurface>, std::unique_ptr<MaxMipChain>> max_mips_;
   std::vector<std::unique_ptr<ObjectDraw>> objects_;
   std::unique_ptr<FrameBuffer> shadow_frame_;
-  bool occlusion_passes_ = false;  // this frame's adaptive displacements draw in passes
+  bool occlusion_passes_ = false;  // the adaptive displacements draw in passes (fixed by the scene)
   OccluderDepth depth_so_far_;     // the passes' depth so far, reused from frame to frame
   std::vector<float> shadow_depth_;
   ShadowMapView shadow_view_;
