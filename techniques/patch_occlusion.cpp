@@ -79,7 +79,7 @@ FrameStats RenderInOcclusionPasses(Renderer& renderer, FrameBuffer& target, cons
       pass_draws.clear();
       for (const DrawCommand& draw : draws) {
         const auto source = std::find(displaced.begin(), displaced.end(), draw.geometry);
-        if (source == displaced.end()) continue;
+        if (source == displaced.end() || (*source)->Passes() <= pass) continue;  // drawn in full already
         (*source)->BeginPass(pass, depth_so_far);
         pass_draws.push_back(draw);
       }
