@@ -39,8 +39,7 @@ struct SrgbWords {
     const hn::RebindToSigned<D> di;
     const hn::RebindToUnsigned<D> du;
     const auto encode = [&](const float* plane) {
-      const auto v = hn::Load(d, plane + offset);
-      const auto clamped = hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(d)), v), hn::Set(d, 1.0f));
+      const auto clamped = ClampToUnit(d, hn::Load(d, plane + offset));
       const auto entry = TruncateInRange(d, hn::MulAdd(clamped, hn::Set(d, static_cast<float>(1 << kSrgbTableBits)), hn::Set(d, 0.5f)));
       return hn::BitCast(du, hn::GatherIndex(di, table, entry));
     };

@@ -18,10 +18,17 @@ HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
 
+// v clamped to [0, 1], NaN -> 0 (also the sRGB resolve's table index, tile_resolve.cpp).
+template <class D>
+HWY_INLINE hwy::HWY_NAMESPACE::Vec<D> ClampToUnit(D d, hwy::HWY_NAMESPACE::Vec<D> v) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  return hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(d)), v), hn::Set(d, 1.0f));
+}
+
 template <class D>
 HWY_INLINE hwy::HWY_NAMESPACE::Vec<hwy::HWY_NAMESPACE::RebindToUnsigned<D>> ToUnorm8(D d, hwy::HWY_NAMESPACE::Vec<D> v) {
   namespace hn = hwy::HWY_NAMESPACE;
-  const auto clamped = hn::Min(hn::IfThenElseZero(hn::Gt(v, hn::Zero(d)), v), hn::Set(d, 1.0f));
+  const auto clamped = ClampToUnit(d, v);
   return hn::BitCast(hn::RebindToUnsigned<D>(), TruncateInRange(d, hn::MulAdd(clamped, hn::Set(d, 255.0f), hn::Set(d, 0.5f))));
 }
 
