@@ -130,23 +130,23 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
     // object never are. A tile_done gets such a tile as a scratch tile holding the clear.
     std::vector<uint8_t>& pending = impl_->pending_clears;
     if (!continuity.load) pending.assign(static_cast<size_t>(tile_count), 1);
-    auto clear_storage = [&](int tile, int tile_y0) {
-      if (rgba8_storage) {
-        ClearTileRgba8(target.TileRgba8(tile), target.TileDepth(tile), clear.top, clear.bottom, tile_y0, target.Height());
+    // The colour in the frame's form: RGBA8 words, or float planes.
+    auto clear_tile = [&](float* color, uint32_t* rgba8, float* depth, int tile_y0) {
+      if (color_form == TileColor::kLinearRgba8) {
+        ClearTileRgba8(rgba8, depth, clear.top, clear.bottom, tile_y0, target.Height());
       } else {
-        ClearTileBuffers(target.TileColor(tile), target.TileDepth(tile), clear.top, clear.bottom, tile_y0,
-                         target.Height());
+        ClearTileBuffers(color, depth, clear.top, clear.bottom, tile_y0, target.Height());
       }
+    };
+    auto clear_storage = [&](int tile, int tile_y0) {
+      clear_tile(rgba8_storage ? nullptr : target.TileColor(tile), rgba8_storage ? target.TileRgba8(tile) : nullptr,
+                 target.TileDepth(tile), tile_y0);
       pending[tile] = 0;
     };
     auto scratch_holding_clear = [&](int tile_y0) -> ScratchTile& {
       ScratchTile& scratch = impl_->scratch.local();
       if (!scratch.Holds(clear, color_form, tile_y0, target.Height())) {
-        if (color_form == TileColor::kLinearRgba8) {
-          ClearTileRgba8(scratch.rgba8.get(), scratch.depth.get(), clear.top, clear.bottom, tile_y0, target.Height());
-        } else {
-          ClearTileBuffers(scratch.color.get(), scratch.depth.get(), clear.top, clear.bottom, tile_y0, target.Height());
-        }
+        clear_tile(scratch.color.get(), scratch.rgba8.get(), scratch.depth.get(), tile_y0);
       }
       scratch.Remember(clear, color_form, tile_y0, target.Height());
       return scratch;
