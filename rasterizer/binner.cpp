@@ -5,6 +5,7 @@
 
 #include "rasterizer/clipper.h"
 #include "rasterizer/triangle_filter.h"
+#include "rasterizer/triangle_setup_batch.h"
 #include "rasterizer/vertex_projection.h"
 
 namespace knurl {
@@ -38,27 +39,29 @@ void Binner::Add(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) 
   }
 }
 
-template <class SetupFn>
-void Binner::SetupAndBinWith(SetupFn setup) {
-  const size_t offset = arena_used_;
-  if (offset + record_bytes_ + kArenaReadPadding > arena_.size()) {
-    if (offset + record_bytes_ + kArenaReadPadding > kMaxArenaBytes) {
-      throw std::length_error("binner: a chunk exceeded 4 GiB of triangles");
-    }
-    // Grown geometrically: a resize per triangle would zero every record first.
-    arena_.resize(std::min(std::max(2 * arena_.size(), offset + 64 * record_bytes_), kMaxArenaBytes));
-  }
-  // Set up in place; a rejected triangle leaves the space to the next one.
-  auto* record = reinterpret_cast<TriangleSetup*>(arena_.data() + offset);
-  if (!setup(*record)) return;
-  arena_used_ = offset + record_bytes_;
-  Bin(offset);
+void Binner::ReserveRecords(size_t count) {
+  const size_t needed = arena_used_ + count * record_bytes_ + kArenaReadPadding;
+  if (needed <= arena_.size()) return;
+  if (needed > kMaxArenaBytes) throw std::length_error("binner: a chunk exceeded 4 GiB of triangles");
+  // Grown geometrically: a resize per triangle would zero every record first.
+  arena_.resize(std::min(std::max({2 * arena_.size(), arena_used_ + 64 * record_bytes_, needed}), kMaxArenaBytes));
 }
 
 void Binner::SetupAndBin(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
-  SetupAndBinWith([&](TriangleSetup& out) {
-    return SetupTriangle(a, b, c, config_.varying_count, config_.viewport, config_.cull, out);
-  });
+  ReserveRecords(1);
+  // Set up in place; a rejected triangle leaves the space to the next one.
+  auto* record = reinterpret_cast<TriangleSetup*>(arena_.data() + arena_used_);
+  if (!SetupTriangle(a, b, c, config_.varying_count, config_.viewport, config_.cull, *record)) return;
+  Bin(arena_used_);
+  arena_used_ += record_bytes_;
+}
+
+void Binner::SetupAndBinUnclipped() {
+  ReserveRecords(unclipped_.size() / 3);
+  const size_t written = SetupProjectedTriangles(projected_, unclipped_, config_.varying_count, config_.viewport,
+                                                 config_.cull, arena_.data() + arena_used_, record_bytes_);
+  for (size_t i = 0; i < written; ++i, arena_used_ += record_bytes_) Bin(arena_used_);
+  unclipped_.clear();
 }
 
 void Binner::Bin(size_t offset) {
@@ -89,21 +92,23 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
   const size_t kept = FilterTriangles({fixed_xy_.data(), triangles.data(),
                                        triangle_count, config_.viewport, config_.cull},
                                       kept_.data());
+  // The triangles no plane cuts are set up together, those before a clipped one first, so the
+  // tile lists keep the submission order.
+  unclipped_.clear();
   for (size_t k = 0; k < kept; ++k) {
     const size_t t = 3 * size_t{kept_[k]};
     const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
     const uint32_t all = outcodes_[a] & outcodes_[b] & outcodes_[c] & ~kNotProjectable;
     if (all != 0) continue;  // outside one plane entirely
     if ((outcodes_[a] | outcodes_[b] | outcodes_[c]) == 0) {
-      SetupAndBinWith([&](TriangleSetup& out) {
-        return SetupProjectedTriangle(projected_[a], projected_[b], projected_[c], config_.varying_count,
-                                      config_.viewport, config_.cull, out);
-      });
+      unclipped_.insert(unclipped_.end(), {a, b, c});
       continue;
     }
+    SetupAndBinUnclipped();
     --submitted_;  // Add counts it again
     Add(vertices[a], vertices[b], vertices[c]);
   }
+  SetupAndBinUnclipped();
 }
 
 }  // namespace knurl

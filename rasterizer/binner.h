@@ -45,14 +45,15 @@ class Binner {
   size_t SetUpTriangles() const { return set_up_; }
 
  private:
+  void ReserveRecords(size_t count);  // room in the arena for count more records
   void SetupAndBin(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c);
+  void SetupAndBinUnclipped();  // the triangles in unclipped_, then empties it
   void Bin(size_t offset);
-  template <class SetupFn>
-  void SetupAndBinWith(SetupFn setup);
   std::vector<ScreenVertex> projected_;
   std::vector<int32_t> fixed_xy_;  // projected_ positions as the triangle filter reads them
   std::vector<uint32_t> outcodes_;
   std::vector<uint32_t> kept_;  // triangles of an indexed batch past the filter
+  std::vector<uint32_t> unclipped_;  // corners of kept triangles no clip plane cuts, three per triangle
 
   BinnerConfig config_;
   size_t record_bytes_ = 0;
