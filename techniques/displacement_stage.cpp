@@ -224,8 +224,10 @@ void DisplacedSurfaceSource::SplitPasses() {
     std::nth_element(facing.begin(), middle, facing.end());
     median = *middle;
   }
+  pass_patches_.fill(0);
   for (size_t patch = 0; patch < plans_.size(); ++patch) {
     plans_[patch].pass = !faces_eye[patch] ? 2 : distance[patch] <= median ? 0 : 1;
+    pass_patches_[plans_[patch].pass] += plans_[patch].cull == Cull::kKept;
   }
 }
 

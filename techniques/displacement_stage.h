@@ -102,6 +102,9 @@ class DisplacedSurfaceSource final : public GeometrySource {
   static constexpr int kOcclusionPasses = 3;
   int Passes() const { return passes_; }
   void BeginPass(int pass, const OccluderDepth& depth);
+  // After the first pass's Prepare: whether pass `pass` has patches to draw (before its occlusion
+  // cull), so a frame need not be drawn for it.
+  bool DrawsInPass(int pass) const { return pass < passes_ && pass_patches_[pass] > 0; }
 
   // After Prepare(): micro-triangles the draw dices, and patches skipped by each cull.
   size_t MicroTriangleCount() const { return micro_triangles_; }
@@ -198,6 +201,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
   std::vector<PatchPlan> plans_;
   bool planned_ = false;
   int passes_ = 1;        // kOcclusionPasses where settings.occlusion_passes applies (SplitPasses)
+  std::array<size_t, kOcclusionPasses> pass_patches_{};  // kept patches of each pass (SplitPasses)
   int emitted_pass_ = 0;
   const OccluderDepth* pass_depth_ = nullptr;  // BeginPass's, until the next Prepare
   size_t micro_triangles_ = 0, frustum_culled_ = 0, back_face_culled_ = 0, occluded_ = 0;

@@ -72,25 +72,40 @@ FrameStats RenderInOcclusionPasses(Renderer& renderer, FrameBuffer& target, cons
   const Renderer::TileColor form = tile_done ? tile_color : Renderer::TileColor::kFloatPlanes;
   int passes = 1;
   for (const DisplacedSurfaceSource* source : displaced) passes = std::max(passes, source->Passes());
-  FrameStats stats;
-  std::vector<DrawCommand> pass_draws(draws.begin(), draws.end());
-  for (int pass = 0; pass < passes; ++pass) {
-    if (pass > 0) {
-      pass_draws.clear();
-      for (const DrawCommand& draw : draws) {
-        const auto source = std::find(displaced.begin(), displaced.end(), draw.geometry);
-        if (source == displaced.end() || (*source)->Passes() <= pass) continue;  // drawn in full already
-        (*source)->BeginPass(pass, depth_so_far);
-        pass_draws.push_back(draw);
+  // The first pass after `pass` some source has patches in (known once the first pass has planned
+  // them), or `passes`: a pass with nothing to draw takes no frame.
+  const auto next_pass = [&](int pass) {
+    for (int next = pass + 1; next < passes; ++next) {
+      for (const DisplacedSurfaceSource* source : displaced) {
+        if (source->DrawsInPass(next)) return next;
       }
     }
-    const bool last = pass + 1 == passes;
+    return passes;
+  };
+  FrameStats stats;
+  const auto render = [&](std::span<const DrawCommand> pass_draws, bool first, bool last) {
     const FrameStats more = renderer.RenderFrame(target, clear, pass_draws, output, last ? tile_done : reduce,
-                                                 last ? tile_color : form, {.load = pass > 0, .keep = !last});
+                                                 last ? tile_color : form, {.load = !first, .keep = !last});
     stats.submitted_triangles += more.submitted_triangles;
     stats.set_up_triangles += more.set_up_triangles;
     stats.waves += more.waves;
     stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, more.peak_binned_bytes);
+  };
+  render(draws, true, passes == 1);
+  if (passes == 1) return stats;
+  int pass = next_pass(0);
+  // Only the first pass had patches: its kept tiles go to tile_done through a frame of no draws.
+  if (pass == passes) render({}, false, true);
+  std::vector<DrawCommand> pass_draws;
+  for (; pass < passes; pass = next_pass(pass)) {
+    pass_draws.clear();
+    for (const DrawCommand& draw : draws) {
+      const auto source = std::find(displaced.begin(), displaced.end(), draw.geometry);
+      if (source == displaced.end() || !(*source)->DrawsInPass(pass)) continue;  // drawn in full already, or not now
+      (*source)->BeginPass(pass, depth_so_far);
+      pass_draws.push_back(draw);
+    }
+    render(pass_draws, false, next_pass(pass) == passes);
   }
   return stats;
 }

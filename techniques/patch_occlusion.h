@@ -48,9 +48,9 @@ class OccluderDepth {
 // Renderer::RenderFrame of `draws`, every one testing and writing depth, with the patches of the
 // `displaced` sources among them (settings.occlusion_passes) in their passes: every draw with those
 // sources' first pass into tiles kept in `target`, then each later pass of those sources alone onto
-// the same tiles, skipping what the depth so far (`depth_so_far`, reused from frame to frame)
-// hides. tile_done and tile_color apply to the last pass; the others hand their tiles, in the same
-// colour form, to the depth's reduction.
+// the same tiles (a pass none of them has patches in takes no frame), skipping what the depth so
+// far (`depth_so_far`, reused from frame to frame) hides. tile_done and tile_color apply to the
+// last pass; the others hand their tiles, in the same colour form, to the depth's reduction.
 FrameStats RenderInOcclusionPasses(Renderer& renderer, FrameBuffer& target, const ClearColor& clear,
                                    std::span<const DrawCommand> draws, std::span<DisplacedSurfaceSource* const> displaced,
                                    OutputChannel output, const Renderer::TileDone& tile_done,

@@ -12,6 +12,7 @@
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
 #include "rasterizer/resolve.h"
+#include "rasterizer/tile_resolve.h"
 #include "rasterizer/triangle_setup.h"
 #include "rasterizer/vertex_stage.h"
 #include "scenes/shapes.h"
@@ -125,20 +126,45 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
   patches = source.PatchCount();
 }
 
-// The draw of `source` in its occlusion passes (patch_occlusion.h), as RenderPositions renders it.
-std::vector<glm::vec4> RenderPositionsInPasses(DisplacedSurfaceSource& source) {
+// The draw of `source` in its occlusion passes (patch_occlusion.h), as RenderPositions renders it;
+// the frames' statistics summed in `stats`.
+std::vector<glm::vec4> RenderPositionsInPasses(DisplacedSurfaceSource& source, FrameStats* stats = nullptr) {
   FrameBuffer frame(kSize, kSize);
   const DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
   DisplacedSurfaceSource* const displaced[] = {&source};
   Renderer renderer(2);
   OccluderDepth depth_so_far;
-  RenderInOcclusionPasses(renderer, frame, glm::vec4(0.0f), {&draw, 1}, displaced, OutputChannel::kColor, {},
-                          Renderer::TileColor::kFloatPlanes, depth_so_far);
+  const FrameStats drawn = RenderInOcclusionPasses(renderer, frame, glm::vec4(0.0f), {&draw, 1}, displaced,
+                                                   OutputChannel::kColor, {}, Renderer::TileColor::kFloatPlanes,
+                                                   depth_so_far);
+  if (stats) *stats = drawn;
   std::vector<glm::vec4> out(kSize * kSize);
   for (int y = 0; y < kSize; ++y) {
     for (int x = 0; x < kSize; ++x) out[y * kSize + x] = frame.ColorAt(x, y);
   }
   return out;
+}
+
+// The draw of `source` as 8-bit linear colour resolved tile by tile as each finishes (TileDone), in
+// its occlusion passes or in one frame.
+std::vector<uint8_t> RenderResolved(DisplacedSurfaceSource& source, bool in_passes) {
+  FrameBuffer frame(kSize, kSize);
+  const DrawCommand draw{&source, VaryingsShader(), nullptr, {}};
+  DisplacedSurfaceSource* const displaced[] = {&source};
+  std::vector<uint8_t> image(size_t{4} * kSize * kSize);
+  const Renderer::TileDone resolve = [&](int tile, const FinishedTile& finished) {
+    ResolveFinishedTile(finished, frame.TileRectOf(tile), kSize, Encoding8::kLinear, image.data());
+  };
+  Renderer renderer(2);
+  OccluderDepth depth_so_far;
+  if (in_passes) {
+    RenderInOcclusionPasses(renderer, frame, glm::vec4(0.0f), {&draw, 1}, displaced, OutputChannel::kColor, resolve,
+                            Renderer::TileColor::kLinearRgba8, depth_so_far);
+  } else {
+    renderer.RenderFrame(frame, glm::vec4(0.0f), {&draw, 1}, OutputChannel::kColor, resolve,
+                         Renderer::TileColor::kLinearRgba8);
+  }
+  return image;
 }
 
 // The frame's depth with every patch drawn.
@@ -274,6 +300,51 @@ TEST_CASE("patches the occlusion passes skip lie behind what the passes before d
     const size_t checked = CheckOccludedPatchesLieBehind(plain, culling, RenderDepth(plain));
     CHECK(static_cast<double>(culling.OccludedPatches()) >= c.min_occluded_share * culling.PatchCount());
     if (c.min_occluded_share > 0.0) CHECK(checked > 5000);
+  }
+}
+
+TEST_CASE("an occlusion pass no patch falls in takes no frame, and the image is the same bit for bit",
+          "[displacement][culling][occlusion]") {
+  const Texture bumps = GentleBumps();
+  const Mesh sphere = MakeUvSphere(1.0f, 48, 24, {2, 1});
+  const Mesh sheet = MakeQuad(2.0f, 2.0f, 16);  // in the z = 0 plane, facing +z
+  const Mesh square = MakeQuad(2.0f, 2.0f, 1);  // two patches, both within the median distance
+  struct PassCase {
+    const char* name;
+    const Mesh& mesh;
+    bool draws_in[DisplacedSurfaceSource::kOcclusionPasses];
+    size_t frames;  // one wave each
+  };
+  const PassCase cases[] = {
+      {"a sphere: all three", sphere, {true, true, true}, 3},
+      {"a sheet facing the eye: nothing faces away", sheet, {true, true, false}, 2},
+      // The first pass's tiles reach tile_done through a frame of no draws.
+      {"two patches: the first pass alone", square, {true, false, false}, 2},
+  };
+  const glm::mat4 view = View({0.3f, 0.4f, 3.0f}, glm::vec3(0.0f), 50.0f);
+  for (const PassCase& c : cases) {
+    const SurfaceVertices vertices = BuildSurfaceVertices(c.mesh, glm::mat4(1.0f));
+    DisplacementSettings settings;
+    settings.scale = 0.08f;
+    settings.dice_rate = 1.5f;
+    settings.cull_back_faces = true;
+    DisplacedSurfaceSource plain(vertices, c.mesh.indices, {}, bumps, settings, view, kSize, kSize);
+    DisplacementSettings in_passes = settings;
+    in_passes.occlusion_passes = true;
+    DisplacedSurfaceSource culling(vertices, c.mesh.indices, {}, bumps, in_passes, view, kSize, kSize);
+    FrameStats stats;
+    const auto [covered, differ] = Compare(RenderPositions(plain), RenderPositionsInPasses(culling, &stats));
+    INFO(c.name << ": " << stats.waves << " frames, " << differ << " pixels differ among " << covered << " covered");
+    for (int pass = 0; pass < DisplacedSurfaceSource::kOcclusionPasses; ++pass) {
+      CHECK(culling.DrawsInPass(pass) == c.draws_in[pass]);
+    }
+    CHECK(stats.waves == c.frames);
+    CHECK(differ == 0);
+    CHECK(covered > 2000);
+    // Handed over tile by tile, as knurl's images are (a source plans once: new ones).
+    DisplacedSurfaceSource plain_again(vertices, c.mesh.indices, {}, bumps, settings, view, kSize, kSize);
+    DisplacedSurfaceSource culling_again(vertices, c.mesh.indices, {}, bumps, in_passes, view, kSize, kSize);
+    CHECK(RenderResolved(plain_again, false) == RenderResolved(culling_again, true));
   }
 }
 
