@@ -1,5 +1,5 @@
-// Rasterizer stages on synthetic input, no technique involved: triangle setup + binning of small
-// triangles (triangles/s), near-plane clipping (triangles/s), fill of screen-covering triangles
+// Rasterizer stages on synthetic input, no technique involved: triangle setup alone and setup +
+// binning of small triangles (triangles/s), near-plane clipping (triangles/s), fill of screen-covering triangles
 // through the whole renderer (pixels/s) and the tile resolve to RGBA8 (pixels/s).
 #include <benchmark/benchmark.h>
 
@@ -15,6 +15,7 @@
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
 #include "rasterizer/tile_resolve.h"
+#include "rasterizer/triangle_setup_batch.h"
 #include "tests/rasterizer/raster_test_util.h"
 #include "tests/rasterizer/test_functors.h"
 
@@ -143,6 +144,47 @@ void BM_SetupBinIndexedGrid(benchmark::State& state) {
   state.counters["set_up"] = static_cast<double>(binner.SetUpTriangles());
 }
 BENCHMARK(BM_SetupBinIndexedGrid)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+
+// Setup alone (no binning) of 2,048 of SmallTriangles (a chunk's worth, in cache), projected once:
+// one triangle at a time (SetupProjectedTriangle, as clipped triangles are) or eight per vector
+// (SetupProjectedTriangles, as an indexed batch's unclipped ones are). Args: 0 one at a time or 1
+// batched; varyings per vertex.
+void BM_TriangleSetup(benchmark::State& state) {
+  constexpr int kTriangles = 2048;
+  const bool batched = state.range(0) != 0;
+  const int varyings = static_cast<int>(state.range(1));
+  const std::vector<ClipVertex> clip = SmallTriangles(kTriangles);
+  const Viewport viewport{kWidth, kHeight};
+  std::vector<ScreenVertex> projected(clip.size());
+  std::vector<uint32_t> corners(clip.size());
+  for (size_t i = 0; i < clip.size(); ++i) {
+    ProjectVertex(clip[i], viewport, projected[i]);
+    corners[i] = static_cast<uint32_t>(i);
+  }
+  const size_t stride = (TriangleSetupBytes(varyings) + 7) & ~size_t{7};
+  std::vector<std::byte> records(stride * kTriangles);
+  size_t set_up = 0;
+  for (auto _ : state) {
+    if (batched) {
+      set_up = SetupProjectedTriangles(projected, corners, varyings, viewport, CullMode::kBack, records.data(),
+                                       stride);
+    } else {
+      set_up = 0;
+      for (size_t i = 0; i < projected.size(); i += 3) {
+        auto& record = *reinterpret_cast<TriangleSetup*>(records.data() + set_up * stride);
+        set_up += SetupProjectedTriangle(projected[i], projected[i + 1], projected[i + 2], varyings, viewport,
+                                         CullMode::kBack, record);
+      }
+    }
+    benchmark::DoNotOptimize(records.data());
+  }
+  state.counters["triangles/s"] = benchmark::Counter(kTriangles, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["set_up"] = static_cast<double>(set_up);
+}
+BENCHMARK(BM_TriangleSetup)
+    ->ArgsProduct({{0, 1}, {0, kSurfaceVaryings}})
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2);
 
 // Sutherland-Hodgman alone on triangles crossing the near plane (12 varyings carried).
 void BM_ClipNearPlane(benchmark::State& state) {

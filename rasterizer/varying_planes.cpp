@@ -5,38 +5,15 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "rasterizer/varying_planes-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace knurl {
 namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
 
 void BuildVaryingPlanesImpl(const PlaneFrame& f, const ScreenVertex& v0, const ScreenVertex& v1,
                             const ScreenVertex& v2, int count, Plane* HWY_RESTRICT out) {
-  // Four varyings at a time (two on 128-bit targets): a triangle has a dozen or so, so wider
-  // vectors would leave most of them to the scalar tail.
-  const hn::CappedTag<double, 4> dd;
-  const hn::Rebind<float, decltype(dd)> df;
-  using VD = hn::Vec<decltype(dd)>;
-  const int n = static_cast<int>(hn::Lanes(dd));
-  const VD w0 = hn::Set(dd, v0.inv_w), w1 = hn::Set(dd, v1.inv_w), w2 = hn::Set(dd, v2.inv_w);
-  const VD e1x = hn::Set(dd, f.e1x), e1y = hn::Set(dd, f.e1y), e2x = hn::Set(dd, f.e2x), e2y = hn::Set(dd, f.e2y);
-  const VD inv_area = hn::Set(dd, f.inv_area);
-  const VD rx = hn::Set(dd, f.ref_x - f.x0), ry = hn::Set(dd, f.ref_y - f.y0);
-  int k = 0;
-  for (; k + n <= count; k += n) {
-    const VD f0 = hn::Mul(hn::PromoteTo(dd, hn::LoadU(df, v0.varyings + k)), w0);
-    const VD d1 = hn::Sub(hn::Mul(hn::PromoteTo(dd, hn::LoadU(df, v1.varyings + k)), w1), f0);
-    const VD d2 = hn::Sub(hn::Mul(hn::PromoteTo(dd, hn::LoadU(df, v2.varyings + k)), w2), f0);
-    const VD dx = hn::Mul(hn::Sub(hn::Mul(d1, e2y), hn::Mul(d2, e1y)), inv_area);
-    const VD dy = hn::Mul(hn::Sub(hn::Mul(d2, e1x), hn::Mul(d1, e2x)), inv_area);
-    const VD c = hn::Add(hn::Add(f0, hn::Mul(dx, rx)), hn::Mul(dy, ry));
-    static_assert(sizeof(Plane) == 3 * sizeof(float));
-    hn::StoreInterleaved3(hn::DemoteTo(df, c), hn::DemoteTo(df, dx), hn::DemoteTo(df, dy), df,
-                          reinterpret_cast<float*>(out + k));
-  }
-  for (; k < count; ++k) {
-    out[k] = PlaneOf(f, v0.varyings[k] * v0.inv_w, v1.varyings[k] * v1.inv_w, v2.varyings[k] * v2.inv_w);
-  }
+  VaryingPlanes(f, v0, v1, v2, count, out);
 }
 
 }  // namespace HWY_NAMESPACE
