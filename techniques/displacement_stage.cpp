@@ -421,15 +421,24 @@ struct MicroVertexBuilder {
   }
 };
 
+// A tessellation pattern and what dicing reads of its points: each one's LOD group (corners 0,
+// edge e 1 + e, interior 4: MicroVertexHeights) and which are on the patch's boundary (corners and
+// edges, computed from the corners' own data) or inside it (interpolated in SIMD).
+struct DicePattern {
+  PatchTessellation tessellation;
+  std::vector<uint8_t> group;
+  std::vector<uint32_t> boundary, interior;
+};
+
 // Tessellation patterns by levels, per thread. Uniform dicing uses one; adaptive dicing a few
 // hundred (neighbouring patches share edge levels), each built once instead of for every patch.
 // Bounded: past kMaxIndices triangle indices held, the cache starts again.
 class PatternCache {
  public:
-  const PatchTessellation& Triangle(const std::array<int, 3>& outer, int inner) {
+  const DicePattern& Triangle(const std::array<int, 3>& outer, int inner) {
     return Find(Key(false, outer, inner), [&](PatchTessellation& p) { TessellateTriangle(outer, inner, p); });
   }
-  const PatchTessellation& Quad(int level) {
+  const DicePattern& Quad(int level) {
     return Find(Key(true, {level, level, level}, level), [&](PatchTessellation& p) { TessellateQuad(level, p); });
   }
 
@@ -440,22 +449,28 @@ class PatternCache {
     return uint64_t{quad} << 63 | level(outer[0]) | level(outer[1]) << 16 | level(outer[2]) << 32 | level(inner) << 48;
   }
   template <class Build>
-  const PatchTessellation& Find(uint64_t key, Build&& build) {
+  const DicePattern& Find(uint64_t key, Build&& build) {
     if (last_ != nullptr && key == last_key_) return *last_;
     auto found = patterns_.find(key);
     if (found == patterns_.end()) {
       if (indices_ > kMaxIndices) patterns_.clear(), indices_ = 0;
       found = patterns_.try_emplace(key).first;
-      build(found->second);
-      indices_ += found->second.triangles.size();
+      DicePattern& pattern = found->second;
+      build(pattern.tessellation);
+      for (size_t i = 0; i < pattern.tessellation.points.size(); ++i) {
+        const PatchPoint& p = pattern.tessellation.points[i];
+        pattern.group.push_back(static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4));
+        (p.corner >= 0 || p.edge >= 0 ? pattern.boundary : pattern.interior).push_back(static_cast<uint32_t>(i));
+      }
+      indices_ += pattern.tessellation.triangles.size();
     }
     last_key_ = key, last_ = &found->second;
     return *last_;
   }
-  std::unordered_map<uint64_t, PatchTessellation> patterns_;
+  std::unordered_map<uint64_t, DicePattern> patterns_;
   size_t indices_ = 0;
   uint64_t last_key_ = 0;
-  const PatchTessellation* last_ = nullptr;
+  const DicePattern* last_ = nullptr;
 };
 thread_local PatternCache tls_patterns;
 thread_local std::vector<ClipVertex> tls_vertices;
@@ -472,7 +487,7 @@ float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
   const uint32_t key = static_cast<uint32_t>(outer[0]) | static_cast<uint32_t>(outer[1]) << 8 |
                        static_cast<uint32_t>(outer[2]) << 16 | static_cast<uint32_t>(inner) << 24;
   if (const auto found = cache.find(key); found != cache.end()) return found->second;
-  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
+  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner).tessellation;
   const glm::vec2 r1(1.0f, 0.0f), r2(0.5f, 0.8660254f);  // reference corner 0 at the origin
   auto at = [&](uint32_t i) { return pattern.points[i].barycentric.y * r1 + pattern.points[i].barycentric.z * r2; };
   float factor = 0.0f;
@@ -647,7 +662,8 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   const PatchPlan& plan = plans_[patch];
   const std::array<int, 3> outer = {plan.outer[0], plan.outer[1], plan.outer[2]};
   const int inner = plan.inner;
-  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner);
+  const DicePattern& pattern = tls_patterns.Triangle(outer, inner);
+  const std::vector<PatchPoint>& points = pattern.tessellation.points;
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, grad_u_, grad_v_};
   // Each LOD group's micro-edge mip, the level whose texel matches its micro-edge. Every shared
@@ -663,52 +679,54 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
     edge_lod[e] = MicroEdgeLod(uv_step);
     longest = std::max(longest, glm::length(uvs[e] - uvs[(e + 1) % 3]));
   }
-  const size_t count = pattern.points.size();
+  const size_t count = points.size();
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
+  std::copy(pattern.group.begin(), pattern.group.end(), heights.group.begin());
   const float corner_lod = fixed_lod ? settings_.height_lod : 0.0f;
   heights.group_step_lod = {corner_lod, edge_lod[0], edge_lod[1], edge_lod[2], MicroEdgeLod(longest / inner)};
   heights.group_lod = heights.group_step_lod;
   if (fixed_lod) heights.group_lod.fill(settings_.height_lod);
-  for (size_t i = 0; i < count; ++i) {
-    const PatchPoint& p = pattern.points[i];
+  // Shared edges are computed from their canonical end, so both neighbours get the same bits. The
+  // parameter is counted from that end in integers: 1 - i/n rounds differently from (n - i)/n.
+  uint32_t edge_ends[3][2];
+  bool from_second[3];
+  for (int e = 0; e < 3; ++e) {
+    edge_ends[e][0] = c[e], edge_ends[e][1] = c[(e + 1) % 3];
+    from_second[e] = PositionLess(vertices_.positions[edge_ends[e][1]], vertices_.positions[edge_ends[e][0]]);
+    if (from_second[e]) std::swap(edge_ends[e][0], edge_ends[e][1]);
+  }
+  for (const uint32_t i : pattern.boundary) {
+    const PatchPoint& p = points[i];
     ClipVertex& v = vertices[i];
-    glm::vec3& grad_u = heights.grad_u[i];
-    glm::vec3& grad_v = heights.grad_v[i];
     if (p.corner >= 0) {
       const float* src = builder.Varyings(c[p.corner]);
       for (int k = 0; k < kSurfaceVaryingCount; ++k) v.varyings[k] = src[k];
-      if (surface_normals) grad_u = grad_u_[c[p.corner]], grad_v = grad_v_[c[p.corner]];
-    } else if (p.edge >= 0) {
-      // Shared edge: computed from the canonical end, so both neighbours get the same bits. The
-      // parameter is counted from that end in integers: 1 - i/n rounds differently from (n - i)/n.
-      uint32_t e0 = c[p.edge], e1 = c[(p.edge + 1) % 3];
-      const int segments = outer[p.edge];
-      float t = static_cast<float>(p.edge_step) / static_cast<float>(segments);
-      if (PositionLess(vertices_.positions[e1], vertices_.positions[e0])) {
-        std::swap(e0, e1);
-        t = static_cast<float>(segments - p.edge_step) / static_cast<float>(segments);
-      }
-      const uint32_t ends[2] = {e0, e1};
-      const float weights[2] = {1.0f - t, t};
-      builder.Blend(ends, weights, v, grad_u, grad_v);
-    } else if (surface_normals) {
-      const float weights[3] = {p.barycentric.x, p.barycentric.y, p.barycentric.z};
-      builder.Blend(c, weights, v, grad_u, grad_v);
-    } else {
-      heights.interior.push_back(static_cast<uint32_t>(i));  // in SIMD below
+      if (surface_normals) heights.grad_u[i] = grad_u_[c[p.corner]], heights.grad_v[i] = grad_v_[c[p.corner]];
+      continue;
     }
-    heights.group[i] = static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4);
+    const int segments = outer[p.edge];
+    const int step = from_second[p.edge] ? segments - p.edge_step : p.edge_step;
+    const float t = static_cast<float>(step) / static_cast<float>(segments);
+    const float weights[2] = {1.0f - t, t};
+    builder.Blend(edge_ends[p.edge], weights, v, heights.grad_u[i], heights.grad_v[i]);
   }
   const float* const corners[3] = {builder.Varyings(c[0]), builder.Varyings(c[1]), builder.Varyings(c[2])};
-  InterpolateCorners(corners, kSurfaceVaryingCount, pattern.points.data(), heights.interior.data(),
-                     heights.interior.size(), vertices.data());
+  if (surface_normals) {  // the gradients too, one point at a time
+    for (const uint32_t i : pattern.interior) {
+      const float weights[3] = {points[i].barycentric.x, points[i].barycentric.y, points[i].barycentric.z};
+      builder.Blend(c, weights, vertices[i], heights.grad_u[i], heights.grad_v[i]);
+    }
+  } else {
+    InterpolateCorners(corners, kSurfaceVaryingCount, points.data(), pattern.interior.data(), pattern.interior.size(),
+                       vertices.data());
+  }
   for (size_t i = 0; i < count; ++i) {
     heights.u[i] = vertices[i].varyings[kVaryingUv], heights.v[i] = vertices[i].varyings[kVaryingUv + 1];
   }
   DisplaceMicroVertices(fixed_lod, surface_normals, heights, vertices);
-  triangles = pattern.triangles;
+  triangles = pattern.tessellation.triangles;
 }
 
 DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeights() {
@@ -720,7 +738,6 @@ void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   // Gradients are written for every point when surface normals are on, and never read otherwise.
   u.resize(count), v.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
   group.assign(count, 0);
-  interior.clear();
 }
 
 void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, MicroVertexHeights& heights) const {
@@ -800,7 +817,7 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
                                       std::vector<uint32_t>& triangles) const {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
   const int level = plans_[triangles_.size() / 3 + patch].inner;
-  const PatchTessellation& pattern = tls_patterns.Quad(level);
+  const PatchTessellation& pattern = tls_patterns.Quad(level).tessellation;
   const bool surface_normals = settings_.normals == DisplacementNormals::kSurface;
   const MicroVertexBuilder builder{vertices_, grad_u_, grad_v_};
   const float lod = settings_.height_lod >= 0.0f ? settings_.height_lod : 0.0f;

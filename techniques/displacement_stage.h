@@ -152,15 +152,14 @@ class DisplacedSurfaceSource final : public GeometrySource {
   HeightMap Map() const { return {height_, settings_.convention}; }
   // A patch's micro-vertices between interpolation and displacement: where each is, its LOD group
   // (the group's LOD in group_lod: for a triangle patch its corners, edge 0, 1, 2 and interior
-  // each take one, a quad patch one for all), for surface normals its uv gradients, and which
-  // points are interpolated in SIMD (per thread, reused from patch to patch).
+  // each take one, a quad patch one for all) and for surface normals its uv gradients (per thread,
+  // reused from patch to patch).
   struct MicroVertexHeights {
     std::vector<float> u, v, height;
     std::vector<uint8_t> group;
     std::array<float, 5> group_lod;
     std::array<float, 5> group_step_lod;  // whose texel the surface normals' differences span
     std::vector<glm::vec3> grad_u, grad_v;
-    std::vector<uint32_t> interior;  // points interpolated from the corners in SIMD
     // SampleHeights': the points sampled (with surface normals, their neighbours after them), one
     // texel of each group's step mip in uv (the neighbours' distance), the height's slopes along u, v.
     std::vector<float> sample_u, sample_v, sample_h, slope_u, slope_v;
