@@ -61,6 +61,8 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     MI culled = hn::Eq(area2, zero);
     if (in.cull == CullMode::kBack) culled = hn::Or(culled, hn::Not(front));
     if (in.cull == CullMode::kFront) culled = hn::Or(culled, front);
+    // A vector of culled triangles, as a patch on a closed surface's far side gives: none kept.
+    if (hn::AllTrue(di, hn::AndNot(hn::Or(unprojected, large), culled))) continue;
     const VI min_x = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(x0, x1), x2), half), round_up)), zero);
     const VI min_y = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(y0, y1), y2), half), round_up)), zero);
     const VI max_x = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(x0, x1), x2), half)), last_x);
