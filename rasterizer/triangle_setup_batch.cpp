@@ -21,14 +21,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 // sub-pixels (kMaxFixedCoordinate), so edge vectors are below 2^24, and areas, edge constants and
 // edge values at pixel centres below 2^50 < 2^53. The planes' arithmetic is PlaneOf's, operation
 // for operation (the file is compiled without floating-point contraction).
-size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::span<const uint32_t> corners,
-                                   int varying_count, const Viewport& viewport, CullMode cull,
+size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
+                                   std::span<const uint32_t> corners, int varying_count,
+                                   const Viewport& viewport, CullMode cull,
                                    std::byte* HWY_RESTRICT records, size_t record_stride) {
   const hn::ScalableTag<double> dd;
   const hn::RebindToSigned<decltype(dd)> di;
   using VD = hn::Vec<decltype(dd)>;
   using MD = hn::Mask<decltype(dd)>;
   constexpr size_t kMaxLanes = hn::MaxLanes(dd);
+  static_assert(kMaxLanes <= 8, "the kept and front-facing lanes' bits fit one byte");
   const size_t n = hn::Lanes(dd);
   const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), half = hn::Set(dd, 0.5);
   const VD subpixel = hn::Set(dd, 256.0), per_subpixel = hn::Set(dd, 1.0 / 256.0);
@@ -50,8 +52,10 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
     alignas(64) int64_t c[3][kMaxLanes];
     alignas(64) int32_t min_x[kMaxLanes], min_y[kMaxLanes], max_x[kMaxLanes], max_y[kMaxLanes];
     alignas(64) int32_t int32_edges[kMaxLanes];
-    alignas(64) float ref_x[kMaxLanes], ref_y[kMaxLanes], plane[6][kMaxLanes];  // depth c, dx, dy, then 1/w's
-    alignas(64) double x0[kMaxLanes], y0[kMaxLanes], e1x[kMaxLanes], e1y[kMaxLanes], e2x[kMaxLanes], e2y[kMaxLanes];
+    alignas(64) float ref_x[kMaxLanes], ref_y[kMaxLanes],
+        plane[6][kMaxLanes];  // depth c, dx, dy, then 1/w's
+    alignas(64) double x0[kMaxLanes], y0[kMaxLanes], e1x[kMaxLanes], e1y[kMaxLanes], e2x[kMaxLanes],
+        e2y[kMaxLanes];
     alignas(64) double inv_area[kMaxLanes];
   } out;
   const auto store_int32 = [&](VD v, int32_t* to) { hn::Store(hn::DemoteTo(di32, v), di32, to); };
@@ -74,7 +78,8 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
       }
     }
     Corner v[3];
-    for (int j = 0; j < 3; ++j) v[j] = {hn::Load(dd, x[j]), hn::Load(dd, y[j]), hn::Load(dd, z[j]), hn::Load(dd, inv_w[j])};
+    for (int j = 0; j < 3; ++j)
+      v[j] = {hn::Load(dd, x[j]), hn::Load(dd, y[j]), hn::Load(dd, z[j]), hn::Load(dd, inv_w[j])};
     // DoubleArea, the cull, and the front-facing triangle's v1 and v2 traded for positive area.
     const VD area2 = hn::Sub(hn::Mul(hn::Sub(v[1].x, v[0].x), hn::Sub(v[2].y, v[0].y)),
                              hn::Mul(hn::Sub(v[2].x, v[0].x), hn::Sub(v[1].y, v[0].y)));
@@ -86,13 +91,26 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
     v[1] = {hn::IfThenElse(front, v[2].x, v[1].x), hn::IfThenElse(front, v[2].y, v[1].y),
             hn::IfThenElse(front, v[2].z, v[1].z), hn::IfThenElse(front, v[2].inv_w, v[1].inv_w)};
     v[2] = {hn::IfThenElse(front, second.x, v[2].x), hn::IfThenElse(front, second.y, v[2].y),
-            hn::IfThenElse(front, second.z, v[2].z), hn::IfThenElse(front, second.inv_w, v[2].inv_w)};
+            hn::IfThenElse(front, second.z, v[2].z),
+            hn::IfThenElse(front, second.inv_w, v[2].inv_w)};
 
     // PixelBoxOf: floor((min - 128 + 255) / 256) and floor((max - 128) / 256), clamped.
-    const VD min_x = hn::Max(hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].x, v[1].x), v[2].x), hn::Set(dd, 127.0)), per_subpixel)), zero);
-    const VD min_y = hn::Max(hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].y, v[1].y), v[2].y), hn::Set(dd, 127.0)), per_subpixel)), zero);
-    const VD max_x = hn::Min(hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].x, v[1].x), v[2].x), hn::Set(dd, 128.0)), per_subpixel)), last_x);
-    const VD max_y = hn::Min(hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].y, v[1].y), v[2].y), hn::Set(dd, 128.0)), per_subpixel)), last_y);
+    const VD min_x = hn::Max(
+        hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].x, v[1].x), v[2].x), hn::Set(dd, 127.0)),
+                          per_subpixel)),
+        zero);
+    const VD min_y = hn::Max(
+        hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].y, v[1].y), v[2].y), hn::Set(dd, 127.0)),
+                          per_subpixel)),
+        zero);
+    const VD max_x = hn::Min(
+        hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].x, v[1].x), v[2].x), hn::Set(dd, 128.0)),
+                          per_subpixel)),
+        last_x);
+    const VD max_y = hn::Min(
+        hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].y, v[1].y), v[2].y), hn::Set(dd, 128.0)),
+                          per_subpixel)),
+        last_y);
     keep = hn::And(keep, hn::And(hn::Le(min_x, max_x), hn::Le(min_y, max_y)));
 
     // EdgeFrom(v[i], v[i + 1]) and the int32 flag of each.
@@ -103,13 +121,17 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
       const Corner& q = v[(i + 1) % 3];
       const VD a = hn::Sub(p.y, q.y), b = hn::Sub(q.x, p.x);
       const MD top_left = hn::Or(hn::Gt(a, zero), hn::And(hn::Eq(a, zero), hn::Gt(b, zero)));
-      e[i] = {a, b, hn::Sub(hn::Neg(hn::Add(hn::Mul(a, p.x), hn::Mul(b, p.y))), hn::IfThenZeroElse(top_left, one))};
+      e[i] = {a, b,
+              hn::Sub(hn::Neg(hn::Add(hn::Mul(a, p.x), hn::Mul(b, p.y))),
+                      hn::IfThenZeroElse(top_left, one))};
       const MD fits = hn::Lt(hn::Add(hn::Abs(a), hn::Abs(b)), step_limit);
-      int32_edges = hn::Add(int32_edges, hn::IfThenElseZero(fits, hn::Set(dd, static_cast<double>(1 << i))));
+      int32_edges =
+          hn::Add(int32_edges, hn::IfThenElseZero(fits, hn::Set(dd, static_cast<double>(1 << i))));
     }
 
     // CoversACentre on boxes of up to four pixels: 1 to 4 wide, 1 to 4 tall, or 2 x 2. Each edge's
-    // value at the box's first centre, then a step of 256 a per pixel right and 256 b per pixel down.
+    // value at the box's first centre, then a step of 256 a per pixel right and 256 b per pixel
+    // down.
     const VD span_x = hn::Sub(max_x, min_x), span_y = hn::Sub(max_y, min_y);
     const MD small = hn::Le(hn::Mul(hn::Add(span_x, one), hn::Add(span_y, one)), hn::Set(dd, 4.0));
     const MD tested = hn::And(keep, small);
@@ -118,13 +140,15 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
       const VD centre_y = hn::Add(hn::Mul(min_y, subpixel), hn::Set(dd, 128.0));
       VD at_centre[3], step_x[3], step_y[3];
       for (int i = 0; i < 3; ++i) {
-        at_centre[i] = hn::Add(hn::Add(hn::Mul(e[i].a, centre_x), hn::Mul(e[i].b, centre_y)), e[i].c);
+        at_centre[i] =
+            hn::Add(hn::Add(hn::Mul(e[i].a, centre_x), hn::Mul(e[i].b, centre_y)), e[i].c);
         step_x[i] = hn::Mul(e[i].a, subpixel), step_y[i] = hn::Mul(e[i].b, subpixel);
       }
       MD covers = hn::Lt(one, zero);
       for (int dy = 0; dy < 4; ++dy) {
         for (int dx = 0; (dx + 1) * (dy + 1) <= 4; ++dx) {
-          MD inside = hn::And(tested, hn::And(hn::Le(hn::Set(dd, dx), span_x), hn::Le(hn::Set(dd, dy), span_y)));
+          MD inside = hn::And(
+              tested, hn::And(hn::Le(hn::Set(dd, dx), span_x), hn::Le(hn::Set(dd, dy), span_y)));
           if (hn::AllFalse(dd, inside)) continue;  // no lane's box reaches this far
           for (int i = 0; i < 3; ++i) {
             const VD value = hn::Add(hn::Add(at_centre[i], hn::Mul(hn::Set(dd, dx), step_x[i])),
@@ -140,10 +164,13 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
 
     // The PlaneFrame and the depth and 1/w planes (PlaneOf).
     const VD x0 = hn::Mul(v[0].x, per_subpixel), y0 = hn::Mul(v[0].y, per_subpixel);
-    const VD e1x = hn::Mul(hn::Sub(v[1].x, v[0].x), per_subpixel), e1y = hn::Mul(hn::Sub(v[1].y, v[0].y), per_subpixel);
-    const VD e2x = hn::Mul(hn::Sub(v[2].x, v[0].x), per_subpixel), e2y = hn::Mul(hn::Sub(v[2].y, v[0].y), per_subpixel);
+    const VD e1x = hn::Mul(hn::Sub(v[1].x, v[0].x), per_subpixel),
+             e1y = hn::Mul(hn::Sub(v[1].y, v[0].y), per_subpixel);
+    const VD e2x = hn::Mul(hn::Sub(v[2].x, v[0].x), per_subpixel),
+             e2y = hn::Mul(hn::Sub(v[2].y, v[0].y), per_subpixel);
     const VD inv_area = hn::Div(one, hn::Sub(hn::Mul(e1x, e2y), hn::Mul(e2x, e1y)));
-    const VD to_ref_x = hn::Sub(hn::Add(min_x, half), x0), to_ref_y = hn::Sub(hn::Add(min_y, half), y0);
+    const VD to_ref_x = hn::Sub(hn::Add(min_x, half), x0),
+             to_ref_y = hn::Sub(hn::Add(min_y, half), y0);
     const auto plane = [&](VD f0, VD f1, VD f2, float* c, float* dx_out, float* dy_out) {
       const VD d1 = hn::Sub(f1, f0), d2 = hn::Sub(f2, f0);
       const VD dx = hn::Mul(hn::Sub(hn::Mul(d1, e2y), hn::Mul(d2, e1y)), inv_area);
@@ -158,11 +185,13 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
       store_int32(e[i].a, out.a[i]), store_int32(e[i].b, out.b[i]);
       hn::Store(hn::ConvertTo(di, e[i].c), di, out.c[i]);
     }
-    store_int32(min_x, out.min_x), store_int32(min_y, out.min_y), store_int32(max_x, out.max_x), store_int32(max_y, out.max_y);
+    store_int32(min_x, out.min_x), store_int32(min_y, out.min_y), store_int32(max_x, out.max_x),
+        store_int32(max_y, out.max_y);
     store_int32(int32_edges, out.int32_edges);
     store_float(hn::Add(min_x, half), out.ref_x), store_float(hn::Add(min_y, half), out.ref_y);
     hn::Store(x0, dd, out.x0), hn::Store(y0, dd, out.y0), hn::Store(inv_area, dd, out.inv_area);
-    hn::Store(e1x, dd, out.e1x), hn::Store(e1y, dd, out.e1y), hn::Store(e2x, dd, out.e2x), hn::Store(e2y, dd, out.e2y);
+    hn::Store(e1x, dd, out.e1x), hn::Store(e1y, dd, out.e1y), hn::Store(e2x, dd, out.e2x),
+        hn::Store(e2y, dd, out.e2y);
     uint8_t keep_bits[8] = {}, front_bits[8] = {};
     hn::StoreMaskBits(dd, keep, keep_bits);
     hn::StoreMaskBits(dd, front, front_bits);
@@ -184,8 +213,8 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices, std::
       r.varying_count = static_cast<uint16_t>(varying_count);
       r.depth = {out.plane[0][i], out.plane[1][i], out.plane[2][i]};
       r.inv_w = {out.plane[3][i], out.plane[4][i], out.plane[5][i]};
-      const PlaneFrame frame{out.x0[i], out.y0[i], out.e1x[i], out.e1y[i], out.e2x[i], out.e2y[i], out.inv_area[i],
-                             r.ref_x, r.ref_y};
+      const PlaneFrame frame{out.x0[i],  out.y0[i],       out.e1x[i], out.e1y[i], out.e2x[i],
+                             out.e2y[i], out.inv_area[i], r.ref_x,    r.ref_y};
       const ScreenVertex& p1 = vertices[front_facing ? corner[2][i] : corner[1][i]];
       const ScreenVertex& p2 = vertices[front_facing ? corner[1][i] : corner[2][i]];
       VaryingPlanes(frame, vertices[corner[0][i]], p1, p2, varying_count, r.VaryingPlanes());
@@ -202,11 +231,12 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(SetupProjectedTrianglesImpl);
 
-size_t SetupProjectedTriangles(std::span<const ScreenVertex> vertices, std::span<const uint32_t> corners,
-                               int varying_count, const Viewport& viewport, CullMode cull, std::byte* records,
+size_t SetupProjectedTriangles(std::span<const ScreenVertex> vertices,
+                               std::span<const uint32_t> corners, int varying_count,
+                               const Viewport& viewport, CullMode cull, std::byte* records,
                                size_t record_stride) {
-  return HWY_DYNAMIC_DISPATCH(SetupProjectedTrianglesImpl)(vertices, corners, varying_count, viewport, cull, records,
-                                                           record_stride);
+  return HWY_DYNAMIC_DISPATCH(SetupProjectedTrianglesImpl)(vertices, corners, varying_count,
+                                                           viewport, cull, records, record_stride);
 }
 
 }  // namespace knurl

@@ -16,8 +16,9 @@ namespace knurl {
 // in order, writing the record of each one SetupProjectedTriangle accepts at records + n *
 // record_stride (n = 0, 1, ...; each with room for TriangleSetupBytes(varying_count)) exactly as it
 // writes it, and returns how many it wrote.
-size_t SetupProjectedTriangles(std::span<const ScreenVertex> vertices, std::span<const uint32_t> corners,
-                               int varying_count, const Viewport& viewport, CullMode cull, std::byte* records,
+size_t SetupProjectedTriangles(std::span<const ScreenVertex> vertices,
+                               std::span<const uint32_t> corners, int varying_count,
+                               const Viewport& viewport, CullMode cull, std::byte* records,
                                size_t record_stride);
 
 }  // namespace knurl

@@ -101,7 +101,8 @@ FrameStats RenderInOcclusionPasses(Renderer& renderer, FrameBuffer& target, cons
     pass_draws.clear();
     for (const DrawCommand& draw : draws) {
       const auto source = std::find(displaced.begin(), displaced.end(), draw.geometry);
-      if (source == displaced.end() || !(*source)->DrawsInPass(pass)) continue;  // drawn in full already, or not now
+      // Not displaced (drawn in full in the first pass), or nothing of it in this pass.
+      if (source == displaced.end() || !(*source)->DrawsInPass(pass)) continue;
       (*source)->BeginPass(pass, depth_so_far);
       pass_draws.push_back(draw);
     }
