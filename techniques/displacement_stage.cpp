@@ -240,7 +240,7 @@ void DisplacedSurfaceSource::SplitPasses() {
 void DisplacedSurfaceSource::BeginPass(int pass, const OccluderDepth& depth) {
   emitted_pass_ = pass;
   const bool fits = depth.Width() == static_cast<int>(viewport_.x) && depth.Height() == static_cast<int>(viewport_.y);
-  pass_depth_ = pass < passes_ && fits ? &depth : nullptr;
+  pass_depth_ = pass > 0 && pass < passes_ && fits ? &depth : nullptr;
 }
 
 void DisplacedSurfaceSource::CullHiddenPatches(const OccluderDepth& depth) {

@@ -95,10 +95,11 @@ class DisplacedSurfaceSource final : public GeometrySource {
   size_t PatchCount() const { return triangles_.size() / 3 + quads_.size() / 4; }
 
   // settings.occlusion_passes: how many frames the draw takes (1: no passes apply, it draws all in
-  // the first), and, after the frames of passes 0 .. pass - 1, the start of pass `pass` (> 0): the
-  // source emits that pass's patches from now on, skipping (at the next Prepare, which the frame
-  // calls in its threads) those behind `depth`: the frame's depth so far, reduced per block, at the
-  // viewport's size, which must outlive that call.
+  // the first), and, after the frames of passes 0 .. pass - 1, the start of pass `pass`: the source
+  // emits that pass's patches from now on, skipping (at the next Prepare, which the frame calls in
+  // its threads) those behind `depth`: the frame's depth so far, reduced per block, at the
+  // viewport's size, which must outlive that call. Pass 0 skips nothing (a source drawn again
+  // starts over from it).
   static constexpr int kOcclusionPasses = 3;
   int Passes() const { return passes_; }
   void BeginPass(int pass, const OccluderDepth& depth);

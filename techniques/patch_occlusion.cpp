@@ -91,6 +91,8 @@ FrameStats RenderInOcclusionPasses(Renderer& renderer, FrameBuffer& target, cons
     stats.waves += more.waves;
     stats.peak_binned_bytes = std::max(stats.peak_binned_bytes, more.peak_binned_bytes);
   };
+  // From the first pass, also for a source drawn before.
+  for (DisplacedSurfaceSource* source : displaced) source->BeginPass(0, depth_so_far);
   render(draws, true, passes == 1);
   if (passes == 1) return stats;
   int pass = next_pass(0);

@@ -341,6 +341,8 @@ TEST_CASE("an occlusion pass no patch falls in takes no frame, and the image is 
     CHECK(stats.waves == c.frames);
     CHECK(differ == 0);
     CHECK(covered > 2000);
+    // Drawn again, the source starts over from the first pass.
+    CHECK(Compare(RenderPositions(plain), RenderPositionsInPasses(culling)).differ == 0);
     // Handed over tile by tile, as knurl's images are (a source plans once: new ones).
     DisplacedSurfaceSource plain_again(vertices, c.mesh.indices, {}, bumps, settings, view, kSize, kSize);
     DisplacedSurfaceSource culling_again(vertices, c.mesh.indices, {}, bumps, in_passes, view, kSize, kSize);
