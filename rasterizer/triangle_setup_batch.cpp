@@ -95,22 +95,20 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
             hn::IfThenElse(front, second.inv_w, v[2].inv_w)};
 
     // PixelBoxOf: floor((min - 128 + 255) / 256) and floor((max - 128) / 256), clamped.
-    const VD min_x = hn::Max(
-        hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].x, v[1].x), v[2].x), hn::Set(dd, 127.0)),
-                          per_subpixel)),
-        zero);
-    const VD min_y = hn::Max(
-        hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(v[0].y, v[1].y), v[2].y), hn::Set(dd, 127.0)),
-                          per_subpixel)),
-        zero);
-    const VD max_x = hn::Min(
-        hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].x, v[1].x), v[2].x), hn::Set(dd, 128.0)),
-                          per_subpixel)),
-        last_x);
-    const VD max_y = hn::Min(
-        hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(v[0].y, v[1].y), v[2].y), hn::Set(dd, 128.0)),
-                          per_subpixel)),
-        last_y);
+    const auto first_pixel = [&](VD a, VD b, VD c) {
+      return hn::Max(
+          hn::Floor(hn::Mul(hn::Add(hn::Min(hn::Min(a, b), c), hn::Set(dd, 127.0)), per_subpixel)),
+          zero);
+    };
+    const auto last_pixel = [&](VD a, VD b, VD c, VD last) {
+      return hn::Min(
+          hn::Floor(hn::Mul(hn::Sub(hn::Max(hn::Max(a, b), c), hn::Set(dd, 128.0)), per_subpixel)),
+          last);
+    };
+    const VD min_x = first_pixel(v[0].x, v[1].x, v[2].x),
+             min_y = first_pixel(v[0].y, v[1].y, v[2].y);
+    const VD max_x = last_pixel(v[0].x, v[1].x, v[2].x, last_x);
+    const VD max_y = last_pixel(v[0].y, v[1].y, v[2].y, last_y);
     keep = hn::And(keep, hn::And(hn::Le(min_x, max_x), hn::Le(min_y, max_y)));
 
     // EdgeFrom(v[i], v[i + 1]) and the int32 flag of each.
