@@ -13,12 +13,12 @@ namespace {
 
 // Linear values quantised to 12 bits map to sRGB bytes through a table: exact to the byte for the
 // UNORM8 result except within 1/8192 of a rounding boundary.
-std::array<uint8_t, (1 << kSrgbTableBits) + 1> BuildSrgbTable() {
-  std::array<uint8_t, (1 << kSrgbTableBits) + 1> table{};
+std::array<int32_t, (1 << kSrgbTableBits) + 1> BuildSrgbTable() {
+  std::array<int32_t, (1 << kSrgbTableBits) + 1> table{};
   for (size_t i = 0; i < table.size(); ++i) {
     const double linear = static_cast<double>(i) / (1 << kSrgbTableBits);
     const double srgb = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
-    table[i] = static_cast<uint8_t>(std::lround(std::min(1.0, std::max(0.0, srgb)) * 255.0));
+    table[i] = static_cast<int32_t>(std::lround(std::min(1.0, std::max(0.0, srgb)) * 255.0));
   }
   return table;
 }
@@ -45,14 +45,14 @@ void ForEachPixel(const FrameBuffer& frame, PerPixel per_pixel) {
 
 }  // namespace
 
-const uint8_t* SrgbTable() {
+const int32_t* SrgbTable() {
   static const auto table = BuildSrgbTable();
   return table.data();
 }
 
 uint8_t LinearToSrgb8(float linear) {
   const float c = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f;
-  return SrgbTable()[static_cast<size_t>(c * (1 << kSrgbTableBits) + 0.5f)];
+  return static_cast<uint8_t>(SrgbTable()[static_cast<size_t>(c * (1 << kSrgbTableBits) + 0.5f)]);
 }
 
 std::vector<uint8_t> ResolveRgba8(const FrameBuffer& frame, Encoding8 encoding) {

@@ -29,7 +29,7 @@ inline uint8_t ToUnorm8(float v) {
 // i / 2^kSrgbTableBits, and LinearToSrgb8(v) is entry (clamp(v, 0, 1) * 2^kSrgbTableBits + 0.5)
 // truncated, NaN as 0 (the tile resolve's SIMD form looks up the same entries).
 constexpr int kSrgbTableBits = 12;
-const uint8_t* SrgbTable();  // 2^kSrgbTableBits + 1 entries
+const int32_t* SrgbTable();  // 2^kSrgbTableBits + 1 bytes, one per 32-bit entry (what gathers read)
 uint8_t LinearToSrgb8(float linear);
 
 }  // namespace knurl

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
-#include <vector>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "rasterizer/tile_resolve.cpp"
@@ -28,7 +27,7 @@ struct PlaneWords {
                       hn::Load(d, color + 2 * kPixelsPerTile + offset), hn::Load(d, color + 3 * kPixelsPerTile + offset));
   }
 };
-// sRGB: red, green and blue through LinearToSrgb8's table (widened to 32-bit entries, which the
+// sRGB: red, green and blue through LinearToSrgb8's table (SrgbTable: 32-bit entries, which the
 // gathers read), alpha as PlaneWords converts it. clamp * 2^12 is exact, so the multiply-add rounds
 // once, as LinearToSrgb8's multiply and add do.
 struct SrgbWords {
@@ -225,8 +224,7 @@ void ResolveTileRgba8(const float* tile_color, const TileRect& rect, int image_w
     HWY_DYNAMIC_DISPATCH(ResolveTileLinear)(tile_color, rect, image_width, rgba, uniform_rows);
     return;
   }
-  static const std::vector<int32_t> table(SrgbTable(), SrgbTable() + (1 << kSrgbTableBits) + 1);
-  HWY_DYNAMIC_DISPATCH(ResolveTileSrgb)(tile_color, table.data(), rect, image_width, rgba, uniform_rows);
+  HWY_DYNAMIC_DISPATCH(ResolveTileSrgb)(tile_color, SrgbTable(), rect, image_width, rgba, uniform_rows);
 }
 
 void ResolveFinishedTile(const FinishedTile& tile, const TileRect& rect, int image_width, Encoding8 encoding,
