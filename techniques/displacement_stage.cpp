@@ -683,7 +683,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
-  std::copy(pattern.group.begin(), pattern.group.end(), heights.group.begin());
+  heights.group = pattern.group;
   const float corner_lod = fixed_lod ? settings_.height_lod : 0.0f;
   heights.group_step_lod = {corner_lod, edge_lod[0], edge_lod[1], edge_lod[2], MicroEdgeLod(longest / inner)};
   heights.group_lod = heights.group_step_lod;
@@ -737,7 +737,6 @@ DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeight
 void DisplacedSurfaceSource::MicroVertexHeights::Resize(size_t count) {
   // Gradients are written for every point when surface normals are on, and never read otherwise.
   u.resize(count), v.resize(count), height.resize(count), grad_u.resize(count), grad_v.resize(count);
-  group.assign(count, 0);
 }
 
 void DisplacedSurfaceSource::SampleHeights(bool one_lod, bool surface_normals, MicroVertexHeights& heights) const {
@@ -825,6 +824,7 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
+  heights.group.assign(count, 0);
   heights.group_lod.fill(lod);  // one LOD for every point
   heights.group_step_lod.fill(lod);
   for (size_t i = 0; i < count; ++i) {

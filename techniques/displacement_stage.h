@@ -166,7 +166,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
     std::vector<float> sample_u, sample_v, sample_h, slope_u, slope_v;
     std::vector<uint8_t> sample_group;
     std::array<glm::vec2, 5> group_texel;
-    void Resize(size_t count);
+    void Resize(size_t count);  // u, v, height and the gradients; each dicer sets the groups
   };
   static MicroVertexHeights& ThreadHeights();
   // Every micro-vertex's height, and for surface normals its slopes, in SIMD batches (one LOD, or
