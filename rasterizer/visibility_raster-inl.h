@@ -44,11 +44,14 @@ namespace HWY_NAMESPACE {
 
 // A tile's triangles take the two passes when at least half of them have boxes of at most this
 // many pixels: larger ones fill their quads, and the gathers of the second pass cost more than the
-// idle lanes they save (bench-wall D's micro-triangles cover ~170 pixels). A mean would let the few
-// long slivers of a silhouette send a whole tile of micro-triangles back to quad shading. Both
-// passes draw the same frame, so a sample of the triangles decides: reading every one was a tenth
-// of the pass's time on bench-sphere D (its first touch of each triangle).
-constexpr int kVisibilityBoxPixels = 16;
+// idle lanes they save (bench-wall D's micro-triangles, boxes of ~300 pixels: 1.04x the frame with
+// a limit of 1024). Adaptive dicing's silhouette micro-triangles, stretched by the displacement to
+// boxes of 36 to 256 pixels while covering a few, are a tenth of bench-sphere's at 1 px and sent
+// their tiles to quad shading at a limit of 16: 0.94x that frame at 64, 0.925x at 256. A mean would
+// let the few long slivers of a silhouette send a whole tile of micro-triangles back to quad
+// shading. Both passes draw the same frame, so a sample of the triangles decides: reading every
+// one was a tenth of the pass's time on bench-sphere D (its first touch of each triangle).
+constexpr int kVisibilityBoxPixels = 256;
 constexpr size_t kSampledTriangles = 16;
 
 constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;

@@ -38,8 +38,8 @@ std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned
         v = vertices[vertices.size() - 3];  // the same corner of the triangle before
         if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
       } else {
-        // Corners spread over at least `size` pixels each way (a box beyond 16 pixels once size is
-        // 12), jittered.
+        // Corners `size` pixels apart each way, jittered by up to a quarter of it: a box of at
+        // least size / 2 each way (beyond 256 pixels once size is 40).
         const glm::dvec2 corner = glm::dvec2(k == 1 ? size : -size, k == 2 ? size : -size) * 0.5;
         v = ScreenVertex(centre.x + corner.x + jitter(rng), centre.y + corner.y + jitter(rng), w, h, z, clip_w(rng));
       }
@@ -55,7 +55,7 @@ std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned
 TEST_CASE("micro-triangles shaded visibility first give the frame quad shading gives", "[raster][visibility]") {
   const int w = 203, h = 141;  // partial tiles on the right and bottom
   // Pixel-sized triangles (the two-pass path), and larger ones, which go to quad shading.
-  const auto size = GENERATE(1.5, 12.0);
+  const auto size = GENERATE(1.5, 40.0);
   const bool micro = size < 2.0;
   const std::vector<ClipVertex> vertices = Triangles(micro ? 80000 : 1500, size, w, h, 7);
   for (int64_t target : RunnableTargets()) {
