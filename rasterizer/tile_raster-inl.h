@@ -304,8 +304,8 @@ class BatchShader {
   HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count,
                          bool large_triangle) {
     const uint32_t lanes = LaneBits(in.active);
-    const uint32_t quads = QuadsOf(lanes);
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
+    const uint32_t quads = lanes == kAllLanes ? kAllQuads : QuadsOf(lanes);
     if (kQuads == 1 || quads == kAllQuads) {
       Pending whole;
       whole.old_depth = old_depth;
@@ -401,6 +401,7 @@ class BatchShader {
   // idle quads. That costs the interpolation of every varying once, less than a shading functor
   // spends on the idle quads (README, tile raster, measures both).
   HWY_INLINE void EndTriangle(const TriangleSetup& t) {
+    if (count_ != 0) group_holds_earlier_ = true;
     if (packed_.quads == 0 || packed_in_.varyings) return;
     const int varying_count = t.varying_count;
     for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
@@ -418,6 +419,7 @@ class BatchShader {
   static constexpr size_t kGroup = GroupBatchesOf<Functor>();
   static constexpr size_t kQuads = hn::MaxLanes(DF()) / 4;
   static constexpr uint32_t kAllQuads = (1u << kQuads) - 1;
+  static constexpr uint32_t kAllLanes = (uint32_t{1} << (4 * kQuads)) - 1;
 
   // Where a shaded batch goes: its own pixels from quad_offset[0] on (quads == 0), or, packed,
   // quad q to quad_offset[q] for q < quads.
@@ -429,9 +431,12 @@ class BatchShader {
   };
 
   // Whether anything collected could hold a pixel of the triangle being rasterized: only a packed
-  // batch carried over from an earlier triangle, or the group.
+  // batch carried over from an earlier triangle, or a group holding one or an earlier triangle's
+  // batches. A large triangle's group holds only its own, so most of its batches skip the check
+  // (bench-wall T: it was a tenth of the tile raster).
   HWY_INLINE bool CarriesPacked() const { return packed_.quads != 0 && packed_in_.varyings != nullptr; }
-  HWY_INLINE bool HasPending() const { return CarriesPacked() || count_ != 0; }
+  HWY_INLINE bool GroupHoldsEarlier() const { return count_ != 0 && group_holds_earlier_; }
+  HWY_INLINE bool HasPending() const { return CarriesPacked() || GroupHoldsEarlier(); }
 
   // Shades and writes the carried packed batch, then the group, if `shares(pending)` says it holds
   // a pixel the next batch covers.
@@ -439,6 +444,7 @@ class BatchShader {
   HWY_INLINE void WriteSharing(const Shares& shares) {
     if (CarriesPacked() && shares(packed_)) ShadePacked();
     if constexpr (kGroup > 1) {
+      if (!GroupHoldsEarlier()) return;
       for (size_t i = 0; i < count_; ++i) {
         if (shares(pending_[i])) {
           ShadeGroup();
@@ -507,6 +513,7 @@ class BatchShader {
       if (in.varyings) {  // a packed batch: the next one is packed into packed_varyings_
         std::copy(in.varyings, in.varyings + packed_varying_count_, group_varyings_[count_]);
         b.in.varyings = group_varyings_[count_];
+        group_holds_earlier_ = true;  // it carries quads of earlier triangles
       }
       b.out.keep = in.active;
       pending_[count_] = where;
@@ -520,6 +527,7 @@ class BatchShader {
       functor_.ShadeGroup(batches_, count_);
       for (size_t i = 0; i < count_; ++i) Write(batches_[i].in, batches_[i].out, pending_[i]);
       count_ = 0;
+      group_holds_earlier_ = false;
     }
   }
 
@@ -600,6 +608,7 @@ class BatchShader {
   VF group_varyings_[kGroup > 1 ? kGroup : 1][kMaxVaryings];  // of the packed batches in the group
   Pending pending_[kGroup];
   size_t count_ = 0;
+  bool group_holds_earlier_ = false;  // see HasPending
 };
 
 // The covered lanes of batch `batch` of the 4x4 block at pixel (px, py), clipped to the tile's
