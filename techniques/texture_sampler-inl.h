@@ -96,13 +96,25 @@ struct LevelLanes {
   VI row_width, offset;
   VI mask_x, mask_y;
 };
+// Where a vector holds a whole per-level table (AVX-512: 16 lanes, kMaxMipLevels entries), each
+// lane picks its level's entry by a permute; elsewhere by gathers. Packed batches mix triangles on
+// different levels: bench-sphere T 0.989x and N 0.982x the frame with the permutes (2 threads).
 HWY_INLINE LevelLanes GatherLevels(const TextureView& t, VI level) {
   const DF df;
   const DI di;
-  const VF w = hn::GatherIndex(df, t.level_widthf, level), h = hn::GatherIndex(df, t.level_heightf, level);
+  VF w, h;
+  VI offset;
+  if constexpr (hn::MaxLanes(df) >= kMaxMipLevels) {
+    const auto entry = hn::IndicesFromVec(df, level);
+    w = hn::TableLookupLanes(hn::Load(df, t.level_widthf), entry);
+    h = hn::TableLookupLanes(hn::Load(df, t.level_heightf), entry);
+    offset = hn::TableLookupLanes(hn::Load(di, t.level_offset), hn::IndicesFromVec(di, level));
+  } else {
+    w = hn::GatherIndex(df, t.level_widthf, level), h = hn::GatherIndex(df, t.level_heightf, level);
+    offset = hn::GatherIndex(di, t.level_offset, level);
+  }
   const VI row_width = TruncateInRange(w), one = hn::Set(di, 1);
-  return {w, h, row_width, hn::GatherIndex(di, t.level_offset, level), hn::Sub(row_width, one),
-          hn::Sub(TruncateInRange(h), one)};
+  return {w, h, row_width, offset, hn::Sub(row_width, one), hn::Sub(TruncateInRange(h), one)};
 }
 // Every lane on level k (the usual case: the LOD changes slowly across a 4x4 block): broadcasts
 // instead of three gathers.
