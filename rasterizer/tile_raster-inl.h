@@ -17,10 +17,7 @@
 // interleaves the traversals of two): it declares
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
-// and the tile raster collects up to G batches (full or packed), shades them, then writes them;
-// with `static constexpr bool kGroupAllBatches = false;` only full batches of triangles larger
-// than a 16x16 box are grouped, and the others are shaded as they come (grouping small triangles'
-// batches costs more in copies and pixel checks than the overlapped fetches save).
+// and the tile raster collects up to G batches (full or packed), shades them, then writes them.
 // A pending packed batch or group takes a new batch only if they share no pixel (batches of one
 // triangle never do); otherwise it is shaded and written first, before the new batch's early
 // depth test reads the depth buffer. Either way the frame is the one batches shaded in order would
@@ -120,17 +117,6 @@ constexpr size_t GroupBatchesOf() {
     return Functor::kGroupBatches;
   } else {
     return 1;
-  }
-}
-
-// Whether a grouping functor groups every batch (the default), or only the full batches of
-// triangles beyond a 16x16 box, shading packed ones and small triangles' as they come.
-template <class Functor>
-constexpr bool GroupsAllBatches() {
-  if constexpr (requires { Functor::kGroupAllBatches; }) {
-    return Functor::kGroupAllBatches;
-  } else {
-    return true;
   }
 }
 
@@ -285,14 +271,16 @@ class BatchShader {
     WriteSharing([&](const Pending& p) { return SharesStripPixel(p, s); });
   }
 
-  // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group
-  // only whole batches, the group's next place itself, so a batch that joins the group is not
-  // copied there (perf put a seventh of bench-wall T's tile raster on the copy). Packed batches
-  // never join such a group, so nothing else is written there before the batch is submitted, and
-  // its varyings and quad_derivatives stay null, as in next_in_.
+  // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group, the
+  // group's next place itself, so a batch that joins the group is not copied there (perf put a
+  // seventh of bench-wall T's tile raster on the copy). A packed batch may have left its varyings
+  // there, so they are reset; and packing a part-covered batch may shade a packed batch into that
+  // place, so such a batch is packed from a copy (Submit).
   HWY_INLINE Fragments& NextFragments() {
-    if constexpr (kGroup > 1 && !GroupsAllBatches<Functor>()) {
-      return batches_[count_].in;
+    if constexpr (kGroup > 1) {
+      Fragments& in = batches_[count_].in;
+      in.varyings = nullptr, in.quad_derivatives = nullptr;
+      return in;
     } else {
       return next_in_;
     }
@@ -300,9 +288,7 @@ class BatchShader {
 
   // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
   // quads are packed).
-  // `large_triangle`: the batch's triangle spans more than a 16x16 box (see GroupsAllBatches).
-  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count,
-                         bool large_triangle) {
+  HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count) {
     const uint32_t lanes = LaneBits(in.active);
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
     const uint32_t quads = lanes == kAllLanes ? kAllQuads : QuadsOf(lanes);
@@ -312,7 +298,10 @@ class BatchShader {
       whole.lanes = lanes;
       whole.quads = 0;
       whole.quad_offset[0] = pixel_offset;
-      Shade(in, whole, large_triangle || GroupsAllBatches<Functor>());
+      Shade(in, whole);
+    } else if (kGroup > 1 && &in == &batches_[count_].in) {
+      next_in_ = in;
+      Pack(next_in_, old_depth, pixel_offset, lanes, quads, varying_count);
     } else {
       Pack(in, old_depth, pixel_offset, lanes, quads, varying_count);
     }
@@ -499,10 +488,8 @@ class BatchShader {
     return !hn::AllFalse(du, hn::And(shared, hn::FirstN(du, s.count)));
   }
 
-  // `groupable` false: shaded at once, which never shares a pixel with the pending group (the batch,
-  // or each quad of a packed one, passed BeforeDepthTest against the group when submitted).
-  HWY_INLINE void Shade(const Fragments& in, const Pending& where, bool groupable) {
-    if (kGroup == 1 || !groupable) {
+  HWY_INLINE void Shade(const Fragments& in, const Pending& where) {
+    if constexpr (kGroup == 1) {
       FragmentOutput out;
       out.keep = in.active;
       functor_(in, out);
@@ -593,7 +580,7 @@ class BatchShader {
 
   HWY_INLINE void ShadePacked() {
     if (kQuads == 1 || packed_.quads == 0) return;
-    Shade(packed_in_, packed_, GroupsAllBatches<Functor>());
+    Shade(packed_in_, packed_);
     packed_.quads = 0;
   }
 
@@ -631,7 +618,7 @@ HWY_INLINE bool CoveredLanes(const TileShadeJob& job, const TriangleSetup& t, co
 
 template <class Functor>
 HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
-                           bool large_triangle, int block_x, int block_y, const BlockEdges& be,
+                           int block_x, int block_y, const BlockEdges& be,
                            bool clip_to_viewport) {
   const DF df;
   const size_t n = hn::Lanes(df);
@@ -663,7 +650,7 @@ HWY_INLINE void ShadeBlock(BatchShader<Functor>& shader, const TileShadeJob& job
     in.active = active;
     in.planes = t.VaryingPlanes();
 
-    shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count, large_triangle);
+    shader.Submit(in, old_depth, block_offset + batch * n, t.varying_count);
   }
 }
 
@@ -686,14 +673,14 @@ HWY_INLINE bool Int32BlockEdges(const TriangleSetup& t, int px, int py, BlockEdg
 // raster_limits.h): otherwise, or for a larger box, returns false and the caller classifies.
 template <class Functor>
 HWY_INLINE bool ShadeInOneBlock(BatchShader<Functor>& shader, const TileShadeJob& job, const TriangleSetup& t,
-                                bool large_triangle, int x0, int y0, int x1, int y1) {
+                                int x0, int y0, int x1, int y1) {
   const int bx = (x0 - job.tile_x0) / 4, by = (y0 - job.tile_y0) / 4;
   if (t.int32_edges != 7 || bx != (x1 - job.tile_x0) / 4 || by != (y1 - job.tile_y0) / 4) return false;
   const int px = job.tile_x0 + bx * 4, py = job.tile_y0 + by * 4;
   BlockEdges be;
   if (!Int32BlockEdges(t, px, py, be)) return false;
   const bool clip = px + 3 > job.tile_x0 + job.tile_w - 1 || py + 3 > job.tile_y0 + job.tile_h - 1;
-  ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
+  ShadeBlock(shader, job, t, bx, by, be, clip);
   return true;
 }
 
@@ -749,8 +736,7 @@ void RasterizeTile(const TileShadeJob& job) {
     const int x0 = std::max<int>(t.min_x, job.tile_x0), x1 = std::min<int>(t.max_x, tile_x1);
     const int y0 = std::max<int>(t.min_y, job.tile_y0), y1 = std::min<int>(t.max_y, tile_y1);
     if (x0 > x1 || y0 > y1) continue;
-    const bool large_triangle = t.max_x - t.min_x >= kBlockSize || t.max_y - t.min_y >= kBlockSize;
-    if (ShadeInOneBlock(shader, job, t, large_triangle, x0, y0, x1, y1) ||
+    if (ShadeInOneBlock(shader, job, t, x0, y0, x1, y1) ||
         (t.max_x - t.min_x < kStripTriangleSize && t.max_y - t.min_y < kStripTriangleSize &&
          ShadeInStrips(shader, job, t, x0, y0, x1, y1))) {
       shader.EndTriangle(t);
@@ -783,7 +769,7 @@ void RasterizeTile(const TileShadeJob& job) {
             be.partial = 0;
             if (partial16 == 0 || ClassifyBlock(be.e0, reach4, be.partial)) {
               const bool clip = clip16 && (px + 3 > tile_x1 || py + 3 > tile_y1);
-              ShadeBlock(shader, job, t, large_triangle, bx, by, be, clip);
+              ShadeBlock(shader, job, t, bx, by, be, clip);
             }
             for (int e = 0; e < 3; ++e) be.e0[e] += block_step_x[e];
           }

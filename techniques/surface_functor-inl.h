@@ -122,9 +122,9 @@ struct SurfaceFunctor {
   // second's footprint and gathers issue while the first's are in flight (a batch's chain from
   // coordinates through LOD, footprint and gathers to the blend is long, and the shading around
   // one sample fills the core's reordering window before the next batch's sample).
-  // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two. Grouping the
-  // batches of small triangles (bench-sphere) cost more than it gained there, so only relief-exact
-  // and relief group those (tile_raster-inl.h, kGroupAllBatches).
+  // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two; its packed
+  // batches too since a batch checks the group only when that holds an earlier triangle's
+  // (tile_raster-inl.h): bench-sphere T 0.915x, bench-wall T 0.985x (2 threads).
   // relief's refinement is one chain of dependent fetches per batch, so four batches refine in
   // turn (ReliefRefineInTurn): bench-wall relief 0.93x, bench-sphere 0.96x at 2 threads; two in
   // turn gave 0.93x and 0.97x.
@@ -133,7 +133,6 @@ struct SurfaceFunctor {
                                           : kTechnique == Technique::kTexture ? 4
                                           : kTechnique == Technique::kRelief  ? kReliefGroup
                                                                                : 1;
-  static constexpr bool kGroupAllBatches = kExact || kTechnique == Technique::kRelief;
 
   void ShadeGroup(FragmentBatch* batches, size_t count) const {
     if (count == 1) {

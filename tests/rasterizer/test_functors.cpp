@@ -81,13 +81,6 @@ struct GroupedVaryings : Varyings {
   }
 };
 
-// The same, grouping only the full batches of triangles beyond a 16x16 box (kGroupAllBatches
-// false, as `texture` does); the others are shaded as they come, beside a pending group.
-struct LargeGroupedVaryings : GroupedVaryings {
-  static constexpr bool kGroupAllBatches = false;
-  explicit LargeGroupedVaryings(const void* p) : GroupedVaryings(p) {}
-};
-
 struct Derivatives {
   static constexpr bool kWritesDepth = false;
   explicit Derivatives(const void*) {}
@@ -130,7 +123,6 @@ TileShadeFn GetConstantColor() { return &RasterizeTile<ConstantColor>; }
 TileShadeFn GetCountWrites() { return &RasterizeTile<CountWrites>; }
 TileShadeFn GetVaryings() { return &RasterizeTile<Varyings>; }
 TileShadeFn GetGroupedVaryings() { return &RasterizeTile<GroupedVaryings>; }
-TileShadeFn GetLargeGroupedVaryings() { return &RasterizeTile<LargeGroupedVaryings>; }
 TileShadeFn GetDerivatives() { return &RasterizeTile<Derivatives>; }
 TileShadeFn GetQuadShaded() { return &RasterizeTile<VaryingsAndDerivatives<false>>; }
 TileShadeFn GetVisibleFirst() {
@@ -141,7 +133,6 @@ TileShadeFn GetConstantColor() { return nullptr; }
 TileShadeFn GetCountWrites() { return nullptr; }
 TileShadeFn GetVaryings() { return nullptr; }
 TileShadeFn GetGroupedVaryings() { return nullptr; }
-TileShadeFn GetLargeGroupedVaryings() { return nullptr; }
 TileShadeFn GetDerivatives() { return nullptr; }
 TileShadeFn GetQuadShaded() { return nullptr; }
 TileShadeFn GetVisibleFirst() { return nullptr; }
@@ -157,7 +148,6 @@ HWY_EXPORT(GetConstantColor);
 HWY_EXPORT(GetCountWrites);
 HWY_EXPORT(GetVaryings);
 HWY_EXPORT(GetGroupedVaryings);
-HWY_EXPORT(GetLargeGroupedVaryings);
 HWY_EXPORT(GetDerivatives);
 HWY_EXPORT(GetQuadShaded);
 HWY_EXPORT(GetVisibleFirst);
@@ -165,7 +155,6 @@ TileShadeFn ConstantColorShader() { return HWY_DYNAMIC_DISPATCH(GetConstantColor
 TileShadeFn CountWritesShader() { return HWY_DYNAMIC_DISPATCH(GetCountWrites)(); }
 TileShadeFn VaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetVaryings)(); }
 TileShadeFn GroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetGroupedVaryings)(); }
-TileShadeFn LargeGroupedVaryingsShader() { return HWY_DYNAMIC_DISPATCH(GetLargeGroupedVaryings)(); }
 TileShadeFn DerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetDerivatives)(); }
 TileShadeFn QuadShadedDerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetQuadShaded)(); }
 TileShadeFn VisibleFirstDerivativesShader() { return HWY_DYNAMIC_DISPATCH(GetVisibleFirst)(); }

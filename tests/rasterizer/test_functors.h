@@ -27,7 +27,6 @@ TileShadeFn CountWritesShader();
 TileShadeFn VaryingsShader();
 // The same, from a functor that shades batches in groups of three.
 TileShadeFn GroupedVaryingsShader();
-TileShadeFn LargeGroupedVaryingsShader();  // groups only large triangles' full batches
 
 // Writes (ddx(varying 0), ddy(varying 0), ddx(varying 1), ddy(varying 1)) as RGBA.
 TileShadeFn DerivativesShader();
