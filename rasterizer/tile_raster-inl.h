@@ -422,7 +422,7 @@ class BatchShader {
   // Whether anything collected could hold a pixel of the triangle being rasterized: only a packed
   // batch carried over from an earlier triangle, or a group holding one or an earlier triangle's
   // batches. A large triangle's group holds only its own, so most of its batches skip the check
-  // (bench-wall T: it was a tenth of the tile raster).
+  // (bench-wall T 0.931x the frame).
   HWY_INLINE bool CarriesPacked() const { return packed_.quads != 0 && packed_in_.varyings != nullptr; }
   HWY_INLINE bool GroupHoldsEarlier() const { return count_ != 0 && group_holds_earlier_; }
   HWY_INLINE bool HasPending() const { return CarriesPacked() || GroupHoldsEarlier(); }

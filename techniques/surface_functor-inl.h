@@ -124,7 +124,7 @@ struct SurfaceFunctor {
   // one sample fills the core's reordering window before the next batch's sample).
   // Four `texture` batches at a time: 0.90x the frame on bench-wall, 0.92x with two; its packed
   // batches too since a batch checks the group only when that holds an earlier triangle's
-  // (tile_raster-inl.h): bench-sphere T 0.915x, bench-wall T 0.985x (2 threads).
+  // (tile_raster-inl.h): bench-sphere T 0.915x, bench-wall T 0.987x (2 threads).
   // relief's refinement is one chain of dependent fetches per batch, so four batches refine in
   // turn (ReliefRefineInTurn): bench-wall relief 0.93x, bench-sphere 0.96x at 2 threads; two in
   // turn gave 0.93x and 0.97x.
