@@ -46,7 +46,7 @@ namespace HWY_NAMESPACE {
 // many pixels: larger ones fill their quads, and the gathers of the second pass cost more than the
 // idle lanes they save (bench-wall D's micro-triangles, boxes of ~300 pixels: 1.04x the frame with
 // a limit of 1024). Adaptive dicing's silhouette micro-triangles, stretched by the displacement to
-// boxes of 36 to 256 pixels while covering a few, are a tenth of bench-sphere's at 1 px and sent
+// boxes of 37 to 256 pixels while covering a few, are a sixth of bench-sphere's at 1 px and sent
 // their tiles to quad shading at a limit of 16: 0.94x that frame at 64, 0.925x at 256. A mean would
 // let the few long slivers of a silhouette send a whole tile of micro-triangles back to quad
 // shading. Both passes draw the same frame, so a sample of the triangles decides: reading every
