@@ -8,20 +8,19 @@
 namespace knurl {
 namespace {
 
-// Boxes of up to this many pixels are tested pixel by pixel in setup.
-constexpr int64_t kCentreTestPixels = 4;
-
-bool CoversACentre(const EdgeFunction (&edges)[3], int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y) {
+// TriangleSetup::covered_centres of a box of up to kCentreTestPixels pixels.
+uint16_t CoveredCentres(const EdgeFunction (&edges)[3], int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y) {
+  uint16_t covered = 0;
   for (int64_t y = min_y; y <= max_y; ++y) {
     for (int64_t x = min_x; x <= max_x; ++x) {
       const int px = static_cast<int>(x), py = static_cast<int>(y);
       if (EvaluateEdge(edges[0], px, py) >= 0 && EvaluateEdge(edges[1], px, py) >= 0 &&
           EvaluateEdge(edges[2], px, py) >= 0) {
-        return true;
+        covered |= static_cast<uint16_t>(1u << (4 * (y - min_y) + (x - min_x)));
       }
     }
   }
-  return false;
+  return covered;
 }
 
 }  // namespace
@@ -79,7 +78,8 @@ bool SetupProjectedTriangle(const ScreenVertex& p0, const ScreenVertex& p1, cons
   // Micro-triangles (a displaced surface diced finer than its pixels) mostly cover no pixel centre
   // although their box holds one: test the few candidates before building the planes and binning.
   const bool small = (max_x - min_x + 1) * (max_y - min_y + 1) <= kCentreTestPixels;
-  if (small && !CoversACentre(out.edges, min_x, min_y, max_x, max_y)) return false;
+  out.covered_centres = small ? CoveredCentres(out.edges, min_x, min_y, max_x, max_y) : 0;
+  if (small && out.covered_centres == 0) return false;
   out.min_x = static_cast<int16_t>(min_x);
   out.min_y = static_cast<int16_t>(min_y);
   out.max_x = static_cast<int16_t>(max_x);

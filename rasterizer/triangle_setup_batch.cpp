@@ -51,7 +51,7 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
     alignas(64) int32_t a[3][kMaxLanes], b[3][kMaxLanes];
     alignas(64) int64_t c[3][kMaxLanes];
     alignas(64) int32_t min_x[kMaxLanes], min_y[kMaxLanes], max_x[kMaxLanes], max_y[kMaxLanes];
-    alignas(64) int32_t int32_edges[kMaxLanes];
+    alignas(64) int32_t int32_edges[kMaxLanes], covered_centres[kMaxLanes];
     alignas(64) float ref_x[kMaxLanes], ref_y[kMaxLanes],
         plane[6][kMaxLanes];  // depth c, dx, dy, then 1/w's
     alignas(64) double x0[kMaxLanes], y0[kMaxLanes], e1x[kMaxLanes], e1y[kMaxLanes], e2x[kMaxLanes],
@@ -127,12 +127,14 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
           hn::Add(int32_edges, hn::IfThenElseZero(fits, hn::Set(dd, static_cast<double>(1 << i))));
     }
 
-    // CoversACentre on boxes of up to four pixels: 1 to 4 wide, 1 to 4 tall, or 2 x 2. Each edge's
+    // CoveredCentres on boxes of up to four pixels: 1 to 4 wide, 1 to 4 tall, or 2 x 2. Each edge's
     // value at the box's first centre, then a step of 256 a per pixel right and 256 b per pixel
     // down.
     const VD span_x = hn::Sub(max_x, min_x), span_y = hn::Sub(max_y, min_y);
-    const MD small = hn::Le(hn::Mul(hn::Add(span_x, one), hn::Add(span_y, one)), hn::Set(dd, 4.0));
+    const MD small = hn::Le(hn::Mul(hn::Add(span_x, one), hn::Add(span_y, one)),
+                            hn::Set(dd, static_cast<double>(kCentreTestPixels)));
     const MD tested = hn::And(keep, small);
+    VD covered_centres = zero;  // the bits' sum
     if (!hn::AllFalse(dd, tested)) {
       const VD centre_x = hn::Add(hn::Mul(min_x, subpixel), hn::Set(dd, 128.0));
       const VD centre_y = hn::Add(hn::Mul(min_y, subpixel), hn::Set(dd, 128.0));
@@ -142,7 +144,6 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
             hn::Add(hn::Add(hn::Mul(e[i].a, centre_x), hn::Mul(e[i].b, centre_y)), e[i].c);
         step_x[i] = hn::Mul(e[i].a, subpixel), step_y[i] = hn::Mul(e[i].b, subpixel);
       }
-      MD covers = hn::Lt(one, zero);
       for (int dy = 0; dy < 4; ++dy) {
         for (int dx = 0; (dx + 1) * (dy + 1) <= 4; ++dx) {
           MD inside = hn::And(
@@ -153,10 +154,11 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
                                      hn::Mul(hn::Set(dd, dy), step_y[i]));
             inside = hn::And(inside, hn::Ge(value, zero));
           }
-          covers = hn::Or(covers, inside);
+          covered_centres =
+              hn::Add(covered_centres, hn::IfThenElseZero(inside, hn::Set(dd, static_cast<double>(1 << (4 * dy + dx)))));
         }
       }
-      keep = hn::AndNot(hn::AndNot(covers, small), keep);
+      keep = hn::AndNot(hn::AndNot(hn::Gt(covered_centres, zero), small), keep);
     }
     if (hn::AllFalse(dd, keep)) continue;
 
@@ -186,6 +188,7 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
     store_int32(min_x, out.min_x), store_int32(min_y, out.min_y), store_int32(max_x, out.max_x),
         store_int32(max_y, out.max_y);
     store_int32(int32_edges, out.int32_edges);
+    store_int32(covered_centres, out.covered_centres);
     store_float(hn::Add(min_x, half), out.ref_x), store_float(hn::Add(min_y, half), out.ref_y);
     hn::Store(x0, dd, out.x0), hn::Store(y0, dd, out.y0), hn::Store(inv_area, dd, out.inv_area);
     hn::Store(e1x, dd, out.e1x), hn::Store(e1y, dd, out.e1y), hn::Store(e2x, dd, out.e2x),
@@ -200,6 +203,7 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
       TriangleSetup& r = *reinterpret_cast<TriangleSetup*>(records + written++ * record_stride);
       for (int j = 0; j < 3; ++j) r.edges[j] = {out.a[j][i], out.b[j][i], out.c[j][i]};
       r.int32_edges = static_cast<uint8_t>(out.int32_edges[i]);
+      r.covered_centres = static_cast<uint16_t>(out.covered_centres[i]);
       r.min_x = static_cast<int16_t>(out.min_x[i]);
       r.min_y = static_cast<int16_t>(out.min_y[i]);
       r.max_x = static_cast<int16_t>(out.max_x[i]);

@@ -106,6 +106,44 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
   }
 }
 
+// Pass 1 for a triangle whose box setup tested centre by centre (TriangleSetup::covered_centres):
+// pixel by pixel, without the edge functions. Most of adaptive dicing's micro-triangles at 1 px
+// have such boxes, and their block tests (edges at up to four blocks, a vector of coverage each)
+// were a third of this pass on bench-sphere. The depths are DepthAt's at the same relative
+// coordinates (4 x 4 lanes: dx = lane % 4, dy = lane / 4), so the frame is the same bit for bit.
+HWY_INLINE void MarkCoveredCentres(const TileShadeJob& job, const TriangleSetup& t, uint32_t index, Owners& owners) {
+  const DF df;
+  const DI di;
+  const size_t n = hn::Lanes(df);
+  alignas(64) float depth_at[16];
+  for (size_t i = 0; i < 16; i += n) {
+    const VI lane = hn::Iota(di, static_cast<int32_t>(i));
+    const VF rel_x = hn::ConvertTo(df, hn::And(lane, hn::Set(di, 3))), rel_y = hn::ConvertTo(df, hn::ShiftRight<2>(lane));
+    hn::Store(DepthAt(t, rel_x, rel_y), df, depth_at + i);
+  }
+  const int tile_x1 = job.tile_x0 + job.tile_w - 1, tile_y1 = job.tile_y0 + job.tile_h - 1;
+  for (uint32_t bits = t.covered_centres; bits != 0; bits &= bits - 1) {
+    const int k = __builtin_ctz(bits);
+    const int x = t.min_x + (k & 3), y = t.min_y + (k >> 2);
+    if (x < job.tile_x0 || x > tile_x1 || y < job.tile_y0 || y > tile_y1) continue;  // a box across tiles
+    const int lx = x - job.tile_x0, ly = y - job.tile_y0;
+    const int block = (ly >> 2) * kQuadBlocksPerTileSide + (lx >> 2);
+    // Lane bits x0, y0, x1, y1 (kBlockLaneX/Y).
+    const size_t offset = static_cast<size_t>(block) * 16 + ((lx & 1) | (ly & 1) << 1 | (lx & 2) << 1 | (ly & 2) << 2);
+    uint64_t& word = owners.touched[block / 64];
+    const uint64_t bit = uint64_t{1} << (block % 64);
+    if (!(word & bit)) {
+      word |= bit;
+      std::fill_n(owners.of_pixel + static_cast<size_t>(block) * 16, 16, static_cast<uint32_t>(kNoOwner));
+    }
+    // Without a branch on the depth test, which goes either way from one micro-triangle to the next.
+    const float old_depth = job.depth[offset];
+    const bool nearer = depth_at[k] < old_depth;  // GL_LESS
+    job.depth[offset] = nearer ? depth_at[k] : old_depth;
+    owners.of_pixel[offset] = nearer ? index : owners.of_pixel[offset];
+  }
+}
+
 // Calls visit(block_x, block_y, edges, clip) for every 4x4 block of the tile that triangle t may
 // cover, in order. Pass 1's triangles mostly span one to four blocks: up to 2x2 blocks go straight
 // to the per-pixel tests (RasterizeTile's 16x16 and 4x4 classification was a fifth of the pass
@@ -319,6 +357,10 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
   Owners owners;
   for (size_t i = 0; i < job.triangle_count; ++i) {
     const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
+    if (t.covered_centres != 0) {
+      MarkCoveredCentres(job, t, static_cast<uint32_t>(i), owners);
+      continue;
+    }
     ForEachBlockOfBox(job, t, [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
       MarkVisible(job, t, static_cast<uint32_t>(i), bx, by, be, clip, owners);
     });

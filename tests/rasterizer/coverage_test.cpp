@@ -224,4 +224,40 @@ TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on ever
   CHECK(CoveredAgainstScalarEdges(triangles, w, h) > 400 * 40);
 }
 
+TEST_CASE("setup records which centres of a box of up to four pixels its triangle covers", "[coverage][setup]") {
+  const int w = 97, h = 61;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> px(-2.0, w + 2.0), py(-2.0, h + 2.0), corner(-1.6, 1.6);
+  int small = 0, masks_seen = 0;
+  std::vector<bool> seen(1 << 16);
+  for (int t = 0; t < 20000; ++t) {
+    const double cx = px(rng), cy = py(rng);
+    alignas(8) std::byte storage[TriangleSetupBytes(0)];
+    auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
+    if (!SetupTriangle(ScreenVertex(cx + corner(rng), cy + corner(rng), w, h), ScreenVertex(cx + corner(rng), cy + corner(rng), w, h),
+                       ScreenVertex(cx + corner(rng), cy + corner(rng), w, h), 0, {w, h}, CullMode::kNone, setup)) {
+      continue;
+    }
+    const int box_w = setup.max_x - setup.min_x + 1, box_h = setup.max_y - setup.min_y + 1;
+    uint16_t expected = 0;
+    if (box_w * box_h <= kCentreTestPixels) {
+      ++small;
+      for (int dy = 0; dy < box_h; ++dy) {
+        for (int dx = 0; dx < box_w; ++dx) {
+          bool covered = true;
+          for (int e = 0; e < 3; ++e) covered = covered && EvaluateEdge(setup.edges[e], setup.min_x + dx, setup.min_y + dy) >= 0;
+          if (covered) expected |= static_cast<uint16_t>(1u << (4 * dy + dx));
+        }
+      }
+      REQUIRE(expected != 0);  // a small box that covers no centre is not set up
+    }
+    INFO("triangle " << t << ", box " << box_w << " x " << box_h);
+    REQUIRE(setup.covered_centres == expected);
+    masks_seen += !seen[expected];
+    seen[expected] = true;
+  }
+  CHECK(small > 5000);
+  CHECK(masks_seen > 15);  // single pixels, rows, columns and 2 x 2 boxes, wholly and partly covered
+}
+
 }  // namespace knurl::test
