@@ -54,6 +54,12 @@ namespace HWY_NAMESPACE {
 constexpr int kVisibilityBoxPixels = 256;
 constexpr size_t kSampledTriangles = 16;
 
+// Pass 1 reads the triangles' records in bin order, most of them for the first time since setup
+// wrote them (a frame's records are tens of megabytes): each whole record (pass 2 reads the rest
+// of an owner's) is prefetched 16 triangles ahead. On bench-sphere adaptive 1 px (1 thread) its
+// first two lines 0.984x the frame, all four 0.95x; 32 ahead was slower than 16.
+constexpr size_t kPrefetchedAhead = 16;
+
 constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;
 constexpr int32_t kNoOwner = -1;
 
@@ -355,8 +361,14 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
   }
   const PixelFunctor functor(job.params);
   Owners owners;
+  const int varying_count = reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count;
+  const size_t record_bytes = TriangleSetupBytes(varying_count);
   for (size_t i = 0; i < job.triangle_count; ++i) {
     const auto& t = *reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[i]);
+    if (i + kPrefetchedAhead < job.triangle_count) {
+      const std::byte* ahead = job.arena + job.triangles[i + kPrefetchedAhead];
+      for (size_t line = 0; line < record_bytes; line += 64) __builtin_prefetch(ahead + line);
+    }
     if (t.covered_centres != 0) {
       MarkCoveredCentres(job, t, static_cast<uint32_t>(i), owners);
       continue;
@@ -368,7 +380,6 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
 
   const DI di;
   const size_t n = hn::Lanes(di);
-  const int varying_count = reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count;
   // Owned pixels queue up here until a batch is full; CompressStore may write a whole vector.
   alignas(64) int32_t pixels[2 * hn::MaxLanes(di)], owner_of[2 * hn::MaxLanes(di)];
   size_t queued = 0;
