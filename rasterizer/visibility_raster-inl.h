@@ -57,7 +57,8 @@ constexpr size_t kSampledTriangles = 16;
 // Pass 1 reads the triangles' records in bin order, most of them for the first time since setup
 // wrote them (a frame's records are tens of megabytes): each whole record (pass 2 reads the rest
 // of an owner's) is prefetched 16 triangles ahead. On bench-sphere adaptive 1 px (1 thread) its
-// first two lines 0.984x the frame, all four 0.95x; 32 ahead was slower than 16.
+// first two lines 0.984x the frame, all four 0.95x; 32 ahead was slower than 16. The same in
+// RasterizeTile's loop gained nothing (bench-sphere and bench-wall texture, normal, wall D 0.99-1.01x).
 constexpr size_t kPrefetchedAhead = 16;
 
 constexpr int kBlocksPerTile = kQuadBlocksPerTileSide * kQuadBlocksPerTileSide;
