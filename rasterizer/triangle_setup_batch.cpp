@@ -28,6 +28,10 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
   const hn::ScalableTag<double> dd;
   const hn::RebindToSigned<decltype(dd)> di;
   using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
+  const hn::Rebind<uint32_t, decltype(dd)> du32;
+  using VU32 = hn::Vec<decltype(du32)>;
+  const hn::RebindToUnsigned<decltype(dd)> du64;
   using MD = hn::Mask<decltype(dd)>;
   constexpr size_t kMaxLanes = hn::MaxLanes(dd);
   static_assert(kMaxLanes <= 8, "the kept and front-facing lanes' bits fit one byte");
@@ -65,21 +69,33 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
   size_t written = 0;
   for (size_t t = 0; t < count; t += n) {
     const size_t lanes = std::min(n, count - t);
-    // Lanes past the last triangle repeat it (and are not kept).
-    uint32_t corner[3][kMaxLanes];
-    alignas(64) double x[3][kMaxLanes], y[3][kMaxLanes], z[3][kMaxLanes], inv_w[3][kMaxLanes];
-    for (size_t i = 0; i < n; ++i) {
-      const size_t k = 3 * (t + std::min(i, lanes - 1));
-      for (int j = 0; j < 3; ++j) {
-        const ScreenVertex& vertex = vertices[corners[k + j]];
-        corner[j][i] = corners[k + j];
-        x[j][i] = static_cast<double>(vertex.x), y[j][i] = static_cast<double>(vertex.y);
-        z[j][i] = vertex.z, inv_w[j][i] = vertex.inv_w;
+    // The lanes' corners, deinterleaved; lanes past the last triangle repeat it (and are not kept).
+    alignas(64) uint32_t corner[3][kMaxLanes];
+    VU32 corner_of[3];
+    if (lanes == n) {
+      hn::LoadInterleaved3(du32, corners.data() + 3 * t, corner_of[0], corner_of[1], corner_of[2]);
+    } else {
+      uint32_t last[3 * kMaxLanes];
+      for (size_t i = 0; i < n; ++i) {
+        for (int j = 0; j < 3; ++j) last[3 * i + j] = corners[3 * (t + std::min(i, lanes - 1)) + j];
       }
+      hn::LoadInterleaved3(du32, last, corner_of[0], corner_of[1], corner_of[2]);
     }
+    // Each corner's fields gathered straight from its ScreenVertex: staged through scalar stores,
+    // the vector loads waited on them (no store forwarding from eight stores to one load), a
+    // quarter of setup on bench-sphere's micro-triangles (perf, the loop and the loads).
+    static_assert(sizeof(ScreenVertex) == 5 * sizeof(int64_t) && offsetof(ScreenVertex, y) == 8 &&
+                  offsetof(ScreenVertex, z) == 16 && offsetof(ScreenVertex, inv_w) == 24);
+    const int64_t* fields = reinterpret_cast<const int64_t*>(vertices.data());
+    const double* fields_f = reinterpret_cast<const double*>(vertices.data());
     Corner v[3];
-    for (int j = 0; j < 3; ++j)
-      v[j] = {hn::Load(dd, x[j]), hn::Load(dd, y[j]), hn::Load(dd, z[j]), hn::Load(dd, inv_w[j])};
+    for (int j = 0; j < 3; ++j) {
+      hn::Store(corner_of[j], du32, corner[j]);
+      const VI at = hn::Mul(hn::BitCast(di, hn::PromoteTo(du64, corner_of[j])), hn::Set(di, 5));
+      v[j] = {hn::ConvertTo(dd, hn::GatherIndex(di, fields, at)),
+              hn::ConvertTo(dd, hn::GatherIndex(di, fields + 1, at)), hn::GatherIndex(dd, fields_f + 2, at),
+              hn::GatherIndex(dd, fields_f + 3, at)};
+    }
     // DoubleArea, the cull, and the front-facing triangle's v1 and v2 traded for positive area.
     const VD area2 = hn::Sub(hn::Mul(hn::Sub(v[1].x, v[0].x), hn::Sub(v[2].y, v[0].y)),
                              hn::Mul(hn::Sub(v[2].x, v[0].x), hn::Sub(v[1].y, v[0].y)));
