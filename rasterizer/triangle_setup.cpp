@@ -8,7 +8,7 @@
 namespace knurl {
 namespace {
 
-// TriangleSetup::covered_centres of a box of up to kCentreTestPixels pixels.
+// TriangleSetup::covered_centres of a box of up to kCentreTestSide pixels each way.
 uint16_t CoveredCentres(const EdgeFunction (&edges)[3], int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y) {
   uint16_t covered = 0;
   for (int64_t y = min_y; y <= max_y; ++y) {
@@ -77,7 +77,7 @@ bool SetupProjectedTriangle(const ScreenVertex& p0, const ScreenVertex& p1, cons
   }
   // Micro-triangles (a displaced surface diced finer than its pixels) mostly cover no pixel centre
   // although their box holds one: test the few candidates before building the planes and binning.
-  const bool small = (max_x - min_x + 1) * (max_y - min_y + 1) <= kCentreTestPixels;
+  const bool small = max_x - min_x < kCentreTestSide && max_y - min_y < kCentreTestSide;
   out.covered_centres = small ? CoveredCentres(out.edges, min_x, min_y, max_x, max_y) : 0;
   if (small && out.covered_centres == 0) return false;
   out.min_x = static_cast<int16_t>(min_x);

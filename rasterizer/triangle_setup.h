@@ -34,8 +34,9 @@ struct Plane {
   float dy;
 };
 
-// Boxes of up to this many pixels are tested pixel by pixel in setup (TriangleSetup::covered_centres).
-constexpr int kCentreTestPixels = 4;
+// Boxes of up to this many pixels each way are tested centre by centre in setup
+// (TriangleSetup::covered_centres).
+constexpr int kCentreTestSide = 4;
 
 // Fixed-size part of a set-up triangle; `varying_count` Planes of varying/w follow it in memory.
 struct TriangleSetup {
@@ -47,14 +48,15 @@ struct TriangleSetup {
   uint8_t int32_edges;                 // bit i: edge i's per-block values fit int32
   uint8_t front_facing;
   uint16_t varying_count;
-  // Boxes of up to kCentreTestPixels pixels, which setup tests centre by centre: bit 4 dy + dx set
-  // iff the centre of pixel (min_x + dx, min_y + dy) is covered. 0 for larger boxes.
+  // Boxes of up to kCentreTestSide pixels each way, which setup tests centre by centre: bit 4 dy + dx
+  // set iff the centre of pixel (min_x + dx, min_y + dy) is covered. 0 for larger boxes.
   uint16_t covered_centres;
 
   const Plane* VaryingPlanes() const { return reinterpret_cast<const Plane*>(this + 1); }
   Plane* VaryingPlanes() { return reinterpret_cast<Plane*>(this + 1); }
 };
 static_assert(sizeof(TriangleSetup) % alignof(Plane) == 0);
+static_assert(kCentreTestSide * kCentreTestSide <= 16, "covered_centres has a bit per centre");
 
 constexpr size_t TriangleSetupBytes(int varying_count) {
   return sizeof(TriangleSetup) + sizeof(Plane) * static_cast<size_t>(varying_count);

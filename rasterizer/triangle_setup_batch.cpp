@@ -143,12 +143,11 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
           hn::Add(int32_edges, hn::IfThenElseZero(fits, hn::Set(dd, static_cast<double>(1 << i))));
     }
 
-    // CoveredCentres on boxes of up to four pixels: 1 to 4 wide, 1 to 4 tall, or 2 x 2. Each edge's
-    // value at the box's first centre, then a step of 256 a per pixel right and 256 b per pixel
-    // down.
+    // CoveredCentres on boxes of up to 4 x 4 pixels. Each edge's value at the box's first centre,
+    // then a step of 256 a per pixel right and 256 b per pixel down.
     const VD span_x = hn::Sub(max_x, min_x), span_y = hn::Sub(max_y, min_y);
-    const MD small = hn::Le(hn::Mul(hn::Add(span_x, one), hn::Add(span_y, one)),
-                            hn::Set(dd, static_cast<double>(kCentreTestPixels)));
+    const VD last_step = hn::Set(dd, kCentreTestSide - 1.0);
+    const MD small = hn::And(hn::Le(span_x, last_step), hn::Le(span_y, last_step));
     const MD tested = hn::And(keep, small);
     VD covered_centres = zero;  // the bits' sum
     if (!hn::AllFalse(dd, tested)) {
@@ -160,8 +159,8 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
             hn::Add(hn::Add(hn::Mul(e[i].a, centre_x), hn::Mul(e[i].b, centre_y)), e[i].c);
         step_x[i] = hn::Mul(e[i].a, subpixel), step_y[i] = hn::Mul(e[i].b, subpixel);
       }
-      for (int dy = 0; dy < 4; ++dy) {
-        for (int dx = 0; (dx + 1) * (dy + 1) <= 4; ++dx) {
+      for (int dy = 0; dy < kCentreTestSide; ++dy) {
+        for (int dx = 0; dx < kCentreTestSide; ++dx) {
           MD inside = hn::And(
               tested, hn::And(hn::Le(hn::Set(dd, dx), span_x), hn::Le(hn::Set(dd, dy), span_y)));
           if (hn::AllFalse(dd, inside)) continue;  // no lane's box reaches this far

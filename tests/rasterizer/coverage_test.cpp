@@ -224,10 +224,10 @@ TEST_CASE("small triangles' strip coverage equals scalar edge evaluation on ever
   CHECK(CoveredAgainstScalarEdges(triangles, w, h) > 400 * 40);
 }
 
-TEST_CASE("setup records which centres of a box of up to four pixels its triangle covers", "[coverage][setup]") {
+TEST_CASE("setup records which centres of a box of up to 4 x 4 pixels its triangle covers", "[coverage][setup]") {
   const int w = 97, h = 61;
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> px(-2.0, w + 2.0), py(-2.0, h + 2.0), corner(-1.6, 1.6);
+  std::uniform_real_distribution<double> px(-2.0, w + 2.0), py(-2.0, h + 2.0), corner(-2.6, 2.6);
   int small = 0, masks_seen = 0;
   std::vector<bool> seen(1 << 16);
   for (int t = 0; t < 20000; ++t) {
@@ -240,7 +240,7 @@ TEST_CASE("setup records which centres of a box of up to four pixels its triangl
     }
     const int box_w = setup.max_x - setup.min_x + 1, box_h = setup.max_y - setup.min_y + 1;
     uint16_t expected = 0;
-    if (box_w * box_h <= kCentreTestPixels) {
+    if (box_w <= kCentreTestSide && box_h <= kCentreTestSide) {
       ++small;
       for (int dy = 0; dy < box_h; ++dy) {
         for (int dx = 0; dx < box_w; ++dx) {
@@ -257,7 +257,7 @@ TEST_CASE("setup records which centres of a box of up to four pixels its triangl
     seen[expected] = true;
   }
   CHECK(small > 5000);
-  CHECK(masks_seen > 15);  // single pixels, rows, columns and 2 x 2 boxes, wholly and partly covered
+  CHECK(masks_seen > 200);  // boxes of every shape up to 4 x 4, wholly and partly covered
 }
 
 }  // namespace knurl::test
