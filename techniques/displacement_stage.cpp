@@ -530,19 +530,15 @@ void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
   const size_t end = std::min(PatchCount(), (chunk + 1) * patches_per_chunk_);
   for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
     if (plans_[patch].cull != Cull::kKept || plans_[patch].pass != emitted_pass_) continue;
-    DicePatch(patch, tls_vertices, tls_triangles);
-    sink.AddIndexed(tls_vertices, tls_triangles);
+    sink.AddIndexed(tls_vertices, DicePatch(patch, tls_vertices, tls_triangles));
   }
 }
 
-void DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& vertices,
-                                       std::vector<uint32_t>& triangles) const {
+std::span<const uint32_t> DisplacedSurfaceSource::DicePatch(size_t patch, std::vector<ClipVertex>& vertices,
+                                                            std::vector<uint32_t>& scratch) const {
   const size_t triangle_patches = triangles_.size() / 3;
-  if (patch < triangle_patches) {
-    DiceTriangle(patch, vertices, triangles);
-  } else {
-    DiceQuad(patch - triangle_patches, vertices, triangles);
-  }
+  if (patch < triangle_patches) return DiceTriangle(patch, vertices, scratch);
+  return DiceQuad(patch - triangle_patches, vertices, scratch);
 }
 
 // Back-face culling before dicing. The rasterizer drops a micro-triangle iff the eye E is behind
@@ -656,8 +652,8 @@ glm::vec3 DisplacedSurfaceSource::SurfaceNormal(const glm::vec3& normal, const g
   return len > 0.0f && std::isfinite(len) ? m / len : normal;
 }
 
-void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices,
-                                          std::vector<uint32_t>& triangles) const {
+std::span<const uint32_t> DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices,
+                                                               std::vector<uint32_t>&) const {
   const uint32_t c[3] = {triangles_[3 * patch], triangles_[3 * patch + 1], triangles_[3 * patch + 2]};
   const PatchPlan& plan = plans_[patch];
   const std::array<int, 3> outer = {plan.outer[0], plan.outer[1], plan.outer[2]};
@@ -726,7 +722,7 @@ void DisplacedSurfaceSource::DiceTriangle(size_t patch, std::vector<ClipVertex>&
     heights.u[i] = vertices[i].varyings[kVaryingUv], heights.v[i] = vertices[i].varyings[kVaryingUv + 1];
   }
   DisplaceMicroVertices(fixed_lod, surface_normals, heights, vertices);
-  triangles = pattern.tessellation.triangles;
+  return pattern.tessellation.triangles;
 }
 
 DisplacedSurfaceSource::MicroVertexHeights& DisplacedSurfaceSource::ThreadHeights() {
@@ -812,8 +808,8 @@ float DisplacedSurfaceSource::MicroEdgeLod(float uv_step) const {
   return std::log2(std::max(uv_step * static_cast<float>(height_.Width()), 1.0f));
 }
 
-void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& vertices,
-                                      std::vector<uint32_t>& triangles) const {
+std::span<const uint32_t> DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& vertices,
+                                                           std::vector<uint32_t>& scratch) const {
   const uint32_t c[4] = {quads_[4 * patch], quads_[4 * patch + 1], quads_[4 * patch + 2], quads_[4 * patch + 3]};
   const int level = plans_[triangles_.size() / 3 + patch].inner;
   const PatchTessellation& pattern = tls_patterns.Quad(level).tessellation;
@@ -824,7 +820,8 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
   vertices.resize(count);
   MicroVertexHeights& heights = ThreadHeights();
   heights.Resize(count);
-  heights.group.assign(count, 0);
+  if (heights.all_zero.size() < count) heights.all_zero.resize(count);
+  heights.group = std::span<const uint8_t>(heights.all_zero).first(count);
   heights.group_lod.fill(lod);  // one LOD for every point
   heights.group_step_lod.fill(lod);
   for (size_t i = 0; i < count; ++i) {
@@ -844,13 +841,11 @@ void DisplacedSurfaceSource::DiceQuad(size_t patch, std::vector<ClipVertex>& ver
     const glm::mat4& m = view_projection_;
     return m[0][3] * q.x + m[1][3] * q.y + m[2][3] * q.z + m[3][3];
   };
-  if (clip_w(c[2]) + clip_w(c[3]) < clip_w(c[0]) + clip_w(c[1])) {
-    triangles.resize(pattern.triangles.size());
-    const size_t n = pattern.triangles.size();
-    for (size_t t = 0; t < n; t += 3) std::copy_n(pattern.triangles.data() + t, 3, triangles.data() + (n - 3 - t));
-  } else {
-    triangles = pattern.triangles;
-  }
+  if (!(clip_w(c[2]) + clip_w(c[3]) < clip_w(c[0]) + clip_w(c[1]))) return pattern.triangles;
+  const size_t n = pattern.triangles.size();
+  scratch.resize(n);
+  for (size_t t = 0; t < n; t += 3) std::copy_n(pattern.triangles.data() + t, 3, scratch.data() + (n - 3 - t));
+  return scratch;
 }
 
 }  // namespace knurl

@@ -91,7 +91,9 @@ class DisplacedSurfaceSource final : public GeometrySource {
 
   // The micro-vertices (displaced, projected) and triangles of patch `patch` (triangle patches
   // first, then quads), whether or not it is culled: what EmitChunk bins for it. Needs Prepare().
-  void DicePatch(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
+  // The triangles are the thread's cached pattern's, or in `scratch`: valid until the thread dices
+  // its next patch (copying the pattern's was 2 % of bench-sphere's adaptive frame).
+  std::span<const uint32_t> DicePatch(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& scratch) const;
   size_t PatchCount() const { return triangles_.size() / 3 + quads_.size() / 4; }
 
   // settings.occlusion_passes: how many frames the draw takes (1: no passes apply, it draws all in
@@ -131,8 +133,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   void CullHiddenPatches(const OccluderDepth& depth);
   PatchPlan PlanTriangle(size_t patch) const;
   PatchPlan PlanQuad(size_t patch) const;
-  void DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
-  void DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& triangles) const;
+  std::span<const uint32_t> DiceTriangle(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& scratch) const;
+  std::span<const uint32_t> DiceQuad(size_t patch, std::vector<ClipVertex>& vertices, std::vector<uint32_t>& scratch) const;
   // A patch's corner normals and how far along them its displaced points can get (BoundOf); not
   // valid where the normals spread too far for a useful bound.
   struct PatchBound {
@@ -157,7 +159,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   // reused from patch to patch).
   struct MicroVertexHeights {
     std::vector<float> u, v, height;
-    std::vector<uint8_t> group;
+    std::span<const uint8_t> group;  // the cached pattern's, or all_zero's
+    std::vector<uint8_t> all_zero;   // a quad patch's groups: only ever grown, so zero throughout
     std::array<float, 5> group_lod;
     std::array<float, 5> group_step_lod;  // whose texel the surface normals' differences span
     std::vector<glm::vec3> grad_u, grad_v;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <numbers>
+#include <span>
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
@@ -103,11 +104,11 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
                                 kSize, kSize);
   source.Prepare();
   std::vector<ClipVertex> micro;
-  std::vector<uint32_t> triangles;
+  std::vector<uint32_t> scratch;
   size_t front_facing = 0, checked = 0;
   for (size_t patch = 0; patch < source.PatchCount(); ++patch) {
     if (!source.PatchCulled(patch)) continue;
-    source.DicePatch(patch, micro, triangles);
+    const std::span<const uint32_t> triangles = source.DicePatch(patch, micro, scratch);
     for (size_t t = 0; t < triangles.size(); t += 3) {
       TriangleSetup setup;
       const ClipVertex &a = micro[triangles[t]], &b = micro[triangles[t + 1]],

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <span>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -370,7 +371,7 @@ TEST_CASE("a quad patch's micro-triangles come nearest row first, the same trian
     std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
     return c;
   };
-  const auto sorted_triangles = [&](const std::vector<uint32_t>& indices) {
+  const auto sorted_triangles = [&](std::span<const uint32_t> indices) {
     std::vector<std::array<uint32_t, 3>> out;
     for (size_t t = 0; t < indices.size(); t += 3) out.push_back(canonical(indices.data() + t));
     std::sort(out.begin(), out.end());
@@ -383,8 +384,8 @@ TEST_CASE("a quad patch's micro-triangles come nearest row first, the same trian
     DisplacedSurfaceSource source(vertices, {}, quad, flat, settings, camera, kSize, kSize);
     source.Prepare();
     std::vector<ClipVertex> micro;
-    std::vector<uint32_t> triangles;
-    source.DicePatch(0, micro, triangles);
+    std::vector<uint32_t> scratch;
+    const std::span<const uint32_t> triangles = source.DicePatch(0, micro, scratch);
     REQUIRE(triangles.size() == pattern.triangles.size());
     CHECK(sorted_triangles(triangles) == sorted_triangles(pattern.triangles));
     // Mean clip w (distance along the view axis) of the first and the last micro-triangle.
