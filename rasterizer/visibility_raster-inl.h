@@ -82,9 +82,31 @@ struct Owners {
   uint64_t touched[kBlocksPerTile / 64] = {};
 };
 
+// Each edge's step from a block's first pixel to its lanes, a triangle's for all its blocks where
+// its edges are exact in int32 (BatchCoverage works them out again for every block: two vector
+// multiplies per edge).
+struct LaneSteps {
+  bool int32;
+  VI step[16 / hn::MaxLanes(DI()) > 0 ? 16 / hn::MaxLanes(DI()) : 1][3];
+};
+HWY_INLINE LaneSteps LaneStepsOf(const TriangleSetup& t) {
+  const DI di;
+  const size_t n = hn::Lanes(di);
+  LaneSteps s;
+  s.int32 = t.int32_edges == 7;
+  if (!s.int32) return s;
+  for (size_t batch = 0; batch < 16 / n; ++batch) {
+    const VI lx = hn::Load(di, kBlockLaneX + batch * n), ly = hn::Load(di, kBlockLaneY + batch * n);
+    for (int i = 0; i < 3; ++i) {
+      s.step[batch][i] = hn::Add(hn::Mul(lx, hn::Set(di, t.edges[i].a * 256)), hn::Mul(ly, hn::Set(di, t.edges[i].b * 256)));
+    }
+  }
+  return s;
+}
+
 // Pass 1 for triangle `index`'s lanes of one 4x4 block.
 HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uint32_t index, int block_x, int block_y,
-                            const BlockEdges& be, bool clip, Owners& owners) {
+                            const BlockEdges& be, bool clip, const LaneSteps& steps, Owners& owners) {
   const DF df;
   const DI di;
   const size_t n = hn::Lanes(df);
@@ -92,9 +114,23 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
   const int block = block_y * kQuadBlocksPerTileSide + block_x;
   const size_t block_offset = static_cast<size_t>(block) * 16;
   for (size_t batch = 0; batch < 16 / n; ++batch) {
-    MF cover;
-    VF lane_x, lane_y;
-    if (!CoveredLanes(job, t, be, px, py, batch, clip, cover, lane_x, lane_y)) continue;
+    MF cover = hn::FirstN(df, n);
+    if (steps.int32) {  // BatchCoverage's int32 tests
+      for (int i = 0; i < 3; ++i) {
+        if (!(be.partial & (1 << i))) continue;
+        const VI value = hn::Add(hn::Set(di, static_cast<int32_t>(be.e0[i])), steps.step[batch][i]);
+        cover = hn::And(cover, hn::RebindMask(df, hn::Gt(value, hn::Set(di, -1))));
+      }
+    } else {
+      cover = BatchCoverage(t, be, batch);
+    }
+    const VF lane_x = hn::ConvertTo(df, hn::Load(di, kBlockLaneX + batch * n));
+    const VF lane_y = hn::ConvertTo(df, hn::Load(di, kBlockLaneY + batch * n));
+    if (clip) {
+      cover = hn::And(cover, hn::Lt(lane_x, hn::Set(df, static_cast<float>(job.tile_x0 + job.tile_w - px))));
+      cover = hn::And(cover, hn::Lt(lane_y, hn::Set(df, static_cast<float>(job.tile_y0 + job.tile_h - py))));
+    }
+    if (hn::AllFalse(df, cover)) continue;
     const VF rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
     const VF rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
     const VF depth = DepthAt(t, rel_x, rel_y);
@@ -375,8 +411,9 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
       MarkCoveredCentres(job, t, static_cast<uint32_t>(i), owners);
       continue;
     }
+    const LaneSteps steps = LaneStepsOf(t);
     ForEachBlockOfBox(job, t, [&](int bx, int by, const BlockEdges& be, bool clip) __attribute__((always_inline)) {
-      MarkVisible(job, t, static_cast<uint32_t>(i), bx, by, be, clip, owners);
+      MarkVisible(job, t, static_cast<uint32_t>(i), bx, by, be, clip, steps, owners);
     });
   }
 
