@@ -152,9 +152,11 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
 // Pass 1 for a triangle whose box setup tested centre by centre (TriangleSetup::covered_centres):
 // pixel by pixel, without the edge functions. Most of adaptive dicing's micro-triangles at 1 px
 // have such boxes, and their block tests (edges at up to four blocks, a vector of coverage each)
-// were a third of this pass on bench-sphere (boxes of up to four pixels; up to 4 x 4 since, which
-// also drops in setup the boxes that cover no centre: 0.982x the frame at 2 threads). The depths are DepthAt's at the same relative
-// coordinates (4 x 4 lanes: dx = lane % 4, dy = lane / 4), so the frame is the same bit for bit.
+// were a third of this pass on bench-sphere: boxes of up to four pixels so marked took 0.966x the
+// frame at 2 threads, and up to 4 x 4 (setup then also drops those that cover no centre) 0.982x
+// again. The depths are DepthAt's at the same relative coordinates (4 x 4 lanes: dx = lane % 4,
+// dy = lane / 4), so the frame is the same bit for bit. A block is marked touched even where the
+// depth test fails: pass 2 then finds no owner in it.
 HWY_INLINE void MarkCoveredCentres(const TileShadeJob& job, const TriangleSetup& t, uint32_t index, Owners& owners) {
   const DF df;
   const DI di;
