@@ -530,7 +530,9 @@ void DisplacedSurfaceSource::EmitChunk(size_t chunk, Binner& sink) const {
   const size_t end = std::min(PatchCount(), (chunk + 1) * patches_per_chunk_);
   for (size_t patch = chunk * patches_per_chunk_; patch < end; ++patch) {
     if (plans_[patch].cull != Cull::kKept || plans_[patch].pass != emitted_pass_) continue;
-    sink.AddIndexed(tls_vertices, DicePatch(patch, tls_vertices, tls_triangles));
+    // Diced before the vertices' span is taken: dicing resizes them.
+    const std::span<const uint32_t> triangles = DicePatch(patch, tls_vertices, tls_triangles);
+    sink.AddIndexed(tls_vertices, triangles);
   }
 }
 
