@@ -34,6 +34,7 @@
 
 #include "rasterizer/binner.h"
 #include "rasterizer/fragments-inl.h"
+#include "rasterizer/frame_buffer.h"
 #include "rasterizer/tile_raster-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -172,15 +173,13 @@ HWY_INLINE void MarkCoveredCentres(const TileShadeJob& job, const TriangleSetup&
     const int k = __builtin_ctz(bits);
     const int x = t.min_x + (k & 3), y = t.min_y + (k >> 2);
     if (x < job.tile_x0 || x > tile_x1 || y < job.tile_y0 || y > tile_y1) continue;  // a box across tiles
-    const int lx = x - job.tile_x0, ly = y - job.tile_y0;
-    const int block = (ly >> 2) * kQuadBlocksPerTileSide + (lx >> 2);
-    // Lane bits x0, y0, x1, y1 (kBlockLaneX/Y).
-    const size_t offset = static_cast<size_t>(block) * 16 + ((lx & 1) | (ly & 1) << 1 | (lx & 2) << 1 | (ly & 2) << 2);
+    const size_t offset = static_cast<size_t>(SwizzledPixelOffset(x - job.tile_x0, y - job.tile_y0));
+    const size_t block = offset / 16;
     uint64_t& word = owners.touched[block / 64];
     const uint64_t bit = uint64_t{1} << (block % 64);
     if (!(word & bit)) {
       word |= bit;
-      std::fill_n(owners.of_pixel + static_cast<size_t>(block) * 16, 16, static_cast<uint32_t>(kNoOwner));
+      std::fill_n(owners.of_pixel + block * 16, 16, static_cast<uint32_t>(kNoOwner));
     }
     // Without a branch on the depth test, which goes either way from one micro-triangle to the next.
     const float old_depth = job.depth[offset];
