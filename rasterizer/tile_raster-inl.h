@@ -82,22 +82,33 @@ struct BlockEdges {
   uint8_t partial;    // bit i: edge i crosses the block
 };
 
+// Edge e's step from a 4x4 block's first pixel to the lanes of batch `batch`, in int32.
+HWY_INLINE VI Int32LaneStep(const EdgeFunction& e, size_t batch) {
+  const DI di;
+  const size_t n = hn::Lanes(di);
+  const VI lx = hn::Load(di, kBlockLaneX + batch * n);
+  const VI ly = hn::Load(di, kBlockLaneY + batch * n);
+  return hn::Add(hn::Mul(lx, hn::Set(di, e.a * 256)), hn::Mul(ly, hn::Set(di, e.b * 256)));
+}
+
+// The lanes an edge covers, from its value e0 at the block's first pixel and its lanes' steps.
+// Exact in int32 where the edge crosses the block: |E| < 768 (|a| + |b|) < 2^30 there.
+HWY_INLINE MF Int32EdgeCovers(int64_t e0, VI step) {
+  const DF df;
+  const DI di;
+  return hn::RebindMask(df, hn::Gt(hn::Add(hn::Set(di, static_cast<int32_t>(e0)), step), hn::Set(di, -1)));
+}
+
 // Coverage of the lanes of batch `batch` (lanes batch*N .. batch*N+N-1 of the 4x4 block).
 HWY_INLINE MF BatchCoverage(const TriangleSetup& t, const BlockEdges& be, size_t batch) {
   const DF df;
-  const DI di;
   const size_t n = hn::Lanes(df);
   MF cover = hn::FirstN(df, n);
   for (int i = 0; i < 3; ++i) {
     if (!(be.partial & (1 << i))) continue;
     const EdgeFunction& e = t.edges[i];
     if (t.int32_edges & (1 << i)) {
-      // Exact in int32: the edge crosses the block, so |E| < 768 (|a| + |b|) < 2^30 here.
-      const VI lx = hn::Load(di, kBlockLaneX + batch * n);
-      const VI ly = hn::Load(di, kBlockLaneY + batch * n);
-      const VI step = hn::Add(hn::Mul(lx, hn::Set(di, e.a * 256)), hn::Mul(ly, hn::Set(di, e.b * 256)));
-      const VI value = hn::Add(hn::Set(di, static_cast<int32_t>(be.e0[i])), step);
-      cover = hn::And(cover, hn::RebindMask(df, hn::Gt(value, hn::Set(di, -1))));
+      cover = hn::And(cover, Int32EdgeCovers(be.e0[i], Int32LaneStep(e, batch)));
     } else {
       uint8_t bits[8] = {};
       for (size_t lane = 0; lane < n; ++lane) {
@@ -598,15 +609,14 @@ class BatchShader {
   bool group_holds_earlier_ = false;  // see HasPending
 };
 
-// The covered lanes of batch `batch` of the 4x4 block at pixel (px, py), clipped to the tile's
-// part of the viewport when `clip`; false when none is. lane_x, lane_y: the lanes' offsets in the
+// `cover` clipped to the tile's part of the viewport when `clip`, for the lanes of batch `batch` of
+// the 4x4 block at pixel (px, py); false when no lane is left. lane_x, lane_y: their offsets in the
 // block.
-HWY_INLINE bool CoveredLanes(const TileShadeJob& job, const TriangleSetup& t, const BlockEdges& be, int px, int py,
-                             size_t batch, bool clip, MF& cover, VF& lane_x, VF& lane_y) {
+HWY_INLINE bool ClippedToTile(const TileShadeJob& job, int px, int py, size_t batch, bool clip, MF& cover, VF& lane_x,
+                              VF& lane_y) {
   const DF df;
   const DI di;
   const size_t n = hn::Lanes(df);
-  cover = BatchCoverage(t, be, batch);
   lane_x = hn::ConvertTo(df, hn::Load(di, kBlockLaneX + batch * n));
   lane_y = hn::ConvertTo(df, hn::Load(di, kBlockLaneY + batch * n));
   if (clip) {
@@ -614,6 +624,15 @@ HWY_INLINE bool CoveredLanes(const TileShadeJob& job, const TriangleSetup& t, co
     cover = hn::And(cover, hn::Lt(lane_y, hn::Set(df, static_cast<float>(job.tile_y0 + job.tile_h - py))));
   }
   return !hn::AllFalse(df, cover);
+}
+
+// The covered lanes of batch `batch` of the 4x4 block at pixel (px, py), clipped to the tile's
+// part of the viewport when `clip`; false when none is. lane_x, lane_y: the lanes' offsets in the
+// block.
+HWY_INLINE bool CoveredLanes(const TileShadeJob& job, const TriangleSetup& t, const BlockEdges& be, int px, int py,
+                             size_t batch, bool clip, MF& cover, VF& lane_x, VF& lane_y) {
+  cover = BatchCoverage(t, be, batch);
+  return ClippedToTile(job, px, py, batch, clip, cover, lane_x, lane_y);
 }
 
 template <class Functor>

@@ -91,16 +91,12 @@ struct LaneSteps {
   VI step[16 / hn::MaxLanes(DI()) > 0 ? 16 / hn::MaxLanes(DI()) : 1][3];
 };
 HWY_INLINE LaneSteps LaneStepsOf(const TriangleSetup& t) {
-  const DI di;
-  const size_t n = hn::Lanes(di);
+  const size_t n = hn::Lanes(DI());
   LaneSteps s;
   s.int32 = t.int32_edges == 7;
   if (!s.int32) return s;
   for (size_t batch = 0; batch < 16 / n; ++batch) {
-    const VI lx = hn::Load(di, kBlockLaneX + batch * n), ly = hn::Load(di, kBlockLaneY + batch * n);
-    for (int i = 0; i < 3; ++i) {
-      s.step[batch][i] = hn::Add(hn::Mul(lx, hn::Set(di, t.edges[i].a * 256)), hn::Mul(ly, hn::Set(di, t.edges[i].b * 256)));
-    }
+    for (int i = 0; i < 3; ++i) s.step[batch][i] = Int32LaneStep(t.edges[i], batch);
   }
   return s;
 }
@@ -116,22 +112,15 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
   const size_t block_offset = static_cast<size_t>(block) * 16;
   for (size_t batch = 0; batch < 16 / n; ++batch) {
     MF cover = hn::FirstN(df, n);
-    if (steps.int32) {  // BatchCoverage's int32 tests
+    if (steps.int32) {  // BatchCoverage's int32 tests on the kept steps
       for (int i = 0; i < 3; ++i) {
-        if (!(be.partial & (1 << i))) continue;
-        const VI value = hn::Add(hn::Set(di, static_cast<int32_t>(be.e0[i])), steps.step[batch][i]);
-        cover = hn::And(cover, hn::RebindMask(df, hn::Gt(value, hn::Set(di, -1))));
+        if (be.partial & (1 << i)) cover = hn::And(cover, Int32EdgeCovers(be.e0[i], steps.step[batch][i]));
       }
     } else {
       cover = BatchCoverage(t, be, batch);
     }
-    const VF lane_x = hn::ConvertTo(df, hn::Load(di, kBlockLaneX + batch * n));
-    const VF lane_y = hn::ConvertTo(df, hn::Load(di, kBlockLaneY + batch * n));
-    if (clip) {
-      cover = hn::And(cover, hn::Lt(lane_x, hn::Set(df, static_cast<float>(job.tile_x0 + job.tile_w - px))));
-      cover = hn::And(cover, hn::Lt(lane_y, hn::Set(df, static_cast<float>(job.tile_y0 + job.tile_h - py))));
-    }
-    if (hn::AllFalse(df, cover)) continue;
+    VF lane_x, lane_y;
+    if (!ClippedToTile(job, px, py, batch, clip, cover, lane_x, lane_y)) continue;
     const VF rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
     const VF rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
     const VF depth = DepthAt(t, rel_x, rel_y);
