@@ -144,7 +144,9 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
     }
 
     // CoveredCentres on boxes of up to 4 x 4 pixels. Each edge's value at the box's first centre,
-    // then a step of 256 a per pixel right and 256 b per pixel down.
+    // then a step of 256 a per pixel right and 256 b per pixel down: integers below 2^53, so the
+    // steps add up exactly, to the products' values. A centre is covered iff the least of its
+    // three values is not negative.
     const VD span_x = hn::Sub(max_x, min_x), span_y = hn::Sub(max_y, min_y);
     const VD last_step = hn::Set(dd, kCentreTestSide - 1.0);
     const MD small = hn::And(hn::Le(span_x, last_step), hn::Le(span_y, last_step));
@@ -153,25 +155,29 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
     if (!hn::AllFalse(dd, tested)) {
       const VD centre_x = hn::Add(hn::Mul(min_x, subpixel), hn::Set(dd, 128.0));
       const VD centre_y = hn::Add(hn::Mul(min_y, subpixel), hn::Set(dd, 128.0));
-      VD at_centre[3], step_x[3], step_y[3];
+      VD row_start[3], step_x[3], step_y[3];
       for (int i = 0; i < 3; ++i) {
-        at_centre[i] =
+        row_start[i] =
             hn::Add(hn::Add(hn::Mul(e[i].a, centre_x), hn::Mul(e[i].b, centre_y)), e[i].c);
         step_x[i] = hn::Mul(e[i].a, subpixel), step_y[i] = hn::Mul(e[i].b, subpixel);
       }
+      // Lanes whose box reaches column d (row d): fewer for each d, so a loop stops at the first
+      // column (row) no box reaches.
+      MD reaches_column[kCentreTestSide];
+      for (int d = 0; d < kCentreTestSide; ++d) reaches_column[d] = hn::Le(hn::Set(dd, d), span_x);
       for (int dy = 0; dy < kCentreTestSide; ++dy) {
+        const MD in_row = hn::And(tested, hn::Le(hn::Set(dd, dy), span_y));
+        if (hn::AllFalse(dd, in_row)) break;
+        VD value[3] = {row_start[0], row_start[1], row_start[2]};
         for (int dx = 0; dx < kCentreTestSide; ++dx) {
-          MD inside = hn::And(
-              tested, hn::And(hn::Le(hn::Set(dd, dx), span_x), hn::Le(hn::Set(dd, dy), span_y)));
-          if (hn::AllFalse(dd, inside)) continue;  // no lane's box reaches this far
-          for (int i = 0; i < 3; ++i) {
-            const VD value = hn::Add(hn::Add(at_centre[i], hn::Mul(hn::Set(dd, dx), step_x[i])),
-                                     hn::Mul(hn::Set(dd, dy), step_y[i]));
-            inside = hn::And(inside, hn::Ge(value, zero));
-          }
-          covered_centres =
-              hn::Add(covered_centres, hn::IfThenElseZero(inside, hn::Set(dd, static_cast<double>(1 << (4 * dy + dx)))));
+          const MD in_box = hn::And(in_row, reaches_column[dx]);
+          if (hn::AllFalse(dd, in_box)) break;
+          const MD inside = hn::And(in_box, hn::Ge(hn::Min(hn::Min(value[0], value[1]), value[2]), zero));
+          covered_centres = hn::IfThenElse(
+              inside, hn::Add(covered_centres, hn::Set(dd, static_cast<double>(1 << (4 * dy + dx)))), covered_centres);
+          for (int i = 0; i < 3; ++i) value[i] = hn::Add(value[i], step_x[i]);
         }
+        for (int i = 0; i < 3; ++i) row_start[i] = hn::Add(row_start[i], step_y[i]);
       }
       keep = hn::AndNot(hn::AndNot(hn::Gt(covered_centres, zero), small), keep);
     }
