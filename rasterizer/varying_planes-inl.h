@@ -18,6 +18,38 @@ namespace knurl {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Planes k = 0 .. lanes - 1 of c, dx and dy (Plane's order) at out. On AVX-512 eight or four
+// planes are two lane permutations of (c, dx) and dy, where Highway's StoreInterleaved3 of these
+// vector sizes takes a dozen shuffles and blends (a seventh of setup's samples on bench-sphere's
+// adaptive dicing, perf on Zen 5).
+template <class DF>
+HWY_INLINE void StorePlanes(DF df, hn::Vec<DF> c, hn::Vec<DF> dx, hn::Vec<DF> dy, Plane* HWY_RESTRICT out) {
+  static_assert(sizeof(Plane) == 3 * sizeof(float));
+  float* HWY_RESTRICT to = reinterpret_cast<float*>(out);
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  if constexpr (hn::MaxLanes(df) == 8) {
+    // Index i < 16: lane i of (c, dx); 16 + i: lane i of dy.
+    const __m512 c_dx = _mm512_insertf32x8(_mm512_castps256_ps512(c.raw), dx.raw, 1);
+    const __m512 dy_low = _mm512_castps256_ps512(dy.raw);
+    const __m512i first = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
+    const __m512i rest = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+    _mm512_storeu_ps(to, _mm512_permutex2var_ps(c_dx, first, dy_low));
+    _mm256_storeu_ps(to + 16, _mm512_castps512_ps256(_mm512_permutex2var_ps(c_dx, rest, dy_low)));
+    return;
+  } else if constexpr (hn::MaxLanes(df) == 4) {
+    // Index i < 8: lane i of (c, dx); 8 + i: lane i of dy.
+    const __m256 c_dx = _mm256_insertf128_ps(_mm256_castps128_ps256(c.raw), dx.raw, 1);
+    const __m256 dy_low = _mm256_castps128_ps256(dy.raw);
+    const __m256i first = _mm256_setr_epi32(0, 4, 8, 1, 5, 9, 2, 6);
+    const __m256i rest = _mm256_setr_epi32(10, 3, 7, 11, 0, 0, 0, 0);
+    _mm256_storeu_ps(to, _mm256_permutex2var_ps(c_dx, first, dy_low));
+    _mm_storeu_ps(to + 8, _mm256_castps256_ps128(_mm256_permutex2var_ps(c_dx, rest, dy_low)));
+    return;
+  }
+#endif
+  hn::StoreInterleaved3(c, dx, dy, df, to);
+}
+
 // out[k] for k = first, first + lanes, ... while a whole vector of tag D fits below count; returns
 // the first k left.
 template <class D>
@@ -40,9 +72,7 @@ HWY_INLINE int VaryingPlanesOf(D dd, const PlaneFrame& f, const ScreenVertex& v0
     const VD dx = hn::Mul(hn::Sub(hn::Mul(d1, e2y), hn::Mul(d2, e1y)), inv_area);
     const VD dy = hn::Mul(hn::Sub(hn::Mul(d2, e1x), hn::Mul(d1, e2x)), inv_area);
     const VD c = hn::Add(hn::Add(f0, hn::Mul(dx, rx)), hn::Mul(dy, ry));
-    static_assert(sizeof(Plane) == 3 * sizeof(float));
-    hn::StoreInterleaved3(hn::DemoteTo(df, c), hn::DemoteTo(df, dx), hn::DemoteTo(df, dy), df,
-                          reinterpret_cast<float*>(out + k));
+    StorePlanes(df, hn::DemoteTo(df, c), hn::DemoteTo(df, dx), hn::DemoteTo(df, dy), out + k);
   }
   return k;
 }
