@@ -17,6 +17,26 @@ namespace knurl {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// x, y, z and inv_w (the first 32 bytes) of the eight ScreenVertex at vertices[index[i]], lane i:
+// eight 256-bit loads and a transpose. Gathering them took four 8-element gathers per corner, a
+// tenth of setup's samples on bench-sphere's adaptive dicing (perf on Zen 5).
+HWY_INLINE void LoadCornerFields8(const ScreenVertex* HWY_RESTRICT vertices, const uint32_t* index, __m512i& x,
+                                  __m512i& y, __m512d& z, __m512d& inv_w) {
+  const auto fields = [&](int i) { return _mm256_loadu_pd(reinterpret_cast<const double*>(vertices + index[i])); };
+  const auto two = [&](int a, int b) { return _mm512_insertf64x4(_mm512_castpd256_pd512(fields(a)), fields(b), 1); };
+  // Vertices 0 | 2, 1 | 3, 4 | 6 and 5 | 7, so the unpacks give pairs (0 1)(2 3) and (4 5)(6 7)
+  // in their 128-bit parts 0 and 2 (x) or 1 and 3 (z), which the part shuffles put in order.
+  const __m512d v02 = two(0, 2), v13 = two(1, 3), v46 = two(4, 6), v57 = two(5, 7);
+  const __m512d xz_low = _mm512_unpacklo_pd(v02, v13), yw_low = _mm512_unpackhi_pd(v02, v13);
+  const __m512d xz_high = _mm512_unpacklo_pd(v46, v57), yw_high = _mm512_unpackhi_pd(v46, v57);
+  x = _mm512_castpd_si512(_mm512_shuffle_f64x2(xz_low, xz_high, 0x88));  // parts 0, 2 of each
+  y = _mm512_castpd_si512(_mm512_shuffle_f64x2(yw_low, yw_high, 0x88));
+  z = _mm512_shuffle_f64x2(xz_low, xz_high, 0xDD);  // parts 1, 3 of each
+  inv_w = _mm512_shuffle_f64x2(yw_low, yw_high, 0xDD);
+}
+#endif
+
 // The integer arithmetic of setup is done in double, exactly: snapped positions are below 2^23
 // sub-pixels (kMaxFixedCoordinate), so edge vectors are below 2^24, and areas, edge constants and
 // edge values at pixel centres below 2^50 < 2^53. The planes' arithmetic is PlaneOf's, operation
@@ -81,16 +101,25 @@ size_t SetupProjectedTrianglesImpl(std::span<const ScreenVertex> vertices,
       }
       hn::LoadInterleaved3(du32, last, corner_of[0], corner_of[1], corner_of[2]);
     }
-    // Each corner's fields gathered straight from its ScreenVertex: staged through scalar stores,
-    // the vector loads waited on them (no store forwarding from eight stores to one load), a
-    // quarter of setup on bench-sphere's micro-triangles (perf, the loop and the loads).
+    // Each corner's fields straight from its ScreenVertex: staged through scalar stores, the
+    // vector loads waited on them (no store forwarding from eight stores to one load), a quarter
+    // of setup on bench-sphere's micro-triangles (perf, the loop and the loads).
     static_assert(sizeof(ScreenVertex) == 5 * sizeof(int64_t) && offsetof(ScreenVertex, y) == 8 &&
                   offsetof(ScreenVertex, z) == 16 && offsetof(ScreenVertex, inv_w) == 24);
-    const int64_t* fields = reinterpret_cast<const int64_t*>(vertices.data());
-    const double* fields_f = reinterpret_cast<const double*>(vertices.data());
     Corner v[3];
     for (int j = 0; j < 3; ++j) {
       hn::Store(corner_of[j], du32, corner[j]);
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+      if constexpr (kMaxLanes == 8) {
+        __m512i x, y;
+        __m512d z, inv_w;
+        LoadCornerFields8(vertices.data(), corner[j], x, y, z, inv_w);
+        v[j] = {hn::ConvertTo(dd, VI{x}), hn::ConvertTo(dd, VI{y}), VD{z}, VD{inv_w}};
+        continue;
+      }
+#endif
+      const int64_t* fields = reinterpret_cast<const int64_t*>(vertices.data());
+      const double* fields_f = reinterpret_cast<const double*>(vertices.data());
       const VI at = hn::Mul(hn::BitCast(di, hn::PromoteTo(du64, corner_of[j])), hn::Set(di, 5));
       v[j] = {hn::ConvertTo(dd, hn::GatherIndex(di, fields, at)),
               hn::ConvertTo(dd, hn::GatherIndex(di, fields + 1, at)), hn::GatherIndex(dd, fields_f + 2, at),
