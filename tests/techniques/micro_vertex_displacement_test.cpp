@@ -16,13 +16,11 @@
 namespace knurl::test {
 namespace {
 
-constexpr int kPosition = 2, kNormal = kPosition + 3;  // not at the start: offsets are exercised
-
 // The header's formulas, one rounding per statement (a build that contracts multiply-adds must not
 // fuse them here either).
-ClipVertex DisplacedReference(ClipVertex v, float height, float scale, float bias, const glm::mat4& m) {
-  float* p = v.varyings.data() + kPosition;
-  const float* n = v.varyings.data() + kNormal;
+ClipVertex DisplacedReference(ClipVertex v, int position, float height, float scale, float bias, const glm::mat4& m) {
+  float* p = v.varyings.data() + position;
+  const float* n = p + 3;
   const float nx2 = n[0] * n[0], ny2 = n[1] * n[1], nz2 = n[2] * n[2];
   const float len = std::sqrt((nx2 + ny2) + nz2);
   const float hs = height * scale;
@@ -47,32 +45,37 @@ TEST_CASE("SIMD displacement of micro-vertices equals the scalar sums on every t
       glm::perspective(0.9f, 16.0f / 9.0f, 0.1f, 50.0f) *
       glm::lookAt(glm::vec3(0.3f, 1.5f, 6.0f), glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
   const float scale = 0.08f, bias = -0.02f;
-  for (size_t count : {size_t{0}, size_t{5}, size_t{16}, size_t{37}}) {
-    INFO(count << " vertices");
-    std::vector<ClipVertex> vertices(count);
-    std::vector<float> heights(count);
-    for (size_t i = 0; i < count; ++i) {
-      for (float& f : vertices[i].varyings) f = coordinate(rng);
-      vertices[i].clip = glm::vec4(-7.0f);
-      heights[i] = unit(rng);
-    }
-    if (count > 3) {
-      vertices[3].varyings[kNormal] = vertices[3].varyings[kNormal + 1] = vertices[3].varyings[kNormal + 2] = 0.0f;
-      vertices[count - 1].varyings[kNormal + 1] = 0.0f;  // the scalar tail: a zero normal there too
-      vertices[count - 1].varyings[kNormal] = vertices[count - 1].varyings[kNormal + 2] = -0.0f;
-    }
-    std::vector<ClipVertex> expected(count);
-    for (size_t i = 0; i < count; ++i) expected[i] = DisplacedReference(vertices[i], heights[i], scale, bias, view_projection);
-    ForEachTarget([&] {
-      std::vector<ClipVertex> out = vertices;
-      DisplaceAlongNormals(heights.data(), scale, bias, view_projection, kPosition, out.data(), count);
-      int differing = 0;
-      for (size_t i = 0; i < count; ++i) differing += std::memcmp(&out[i], &expected[i], sizeof(ClipVertex)) != 0;
-      CHECK(differing == 0);
-      if (count > 3) {
-        for (int k = 0; k < 3; ++k) CHECK(out[3].varyings[kPosition + k] == vertices[3].varyings[kPosition + k]);
+  // The position first (the displacement stage's layout, right after the clip coordinates: AVX-512
+  // loads and stores each vertex's fields whole there) or further on (gathers and scatters).
+  for (int position : {0, 2}) {
+    const int normal = position + 3;
+    for (size_t count : {size_t{0}, size_t{5}, size_t{16}, size_t{37}}) {
+      INFO(count << " vertices, the position at varying " << position);
+      std::vector<ClipVertex> vertices(count);
+      std::vector<float> heights(count);
+      for (size_t i = 0; i < count; ++i) {
+        for (float& f : vertices[i].varyings) f = coordinate(rng);
+        vertices[i].clip = glm::vec4(-7.0f);
+        heights[i] = unit(rng);
       }
-    });
+      if (count > 3) {
+        vertices[3].varyings[normal] = vertices[3].varyings[normal + 1] = vertices[3].varyings[normal + 2] = 0.0f;
+        vertices[count - 1].varyings[normal + 1] = 0.0f;  // the scalar tail: a zero normal there too
+        vertices[count - 1].varyings[normal] = vertices[count - 1].varyings[normal + 2] = -0.0f;
+      }
+      std::vector<ClipVertex> expected(count);
+      for (size_t i = 0; i < count; ++i) expected[i] = DisplacedReference(vertices[i], position, heights[i], scale, bias, view_projection);
+      ForEachTarget([&] {
+        std::vector<ClipVertex> out = vertices;
+        DisplaceAlongNormals(heights.data(), scale, bias, view_projection, position, out.data(), count);
+        int differing = 0;
+        for (size_t i = 0; i < count; ++i) differing += std::memcmp(&out[i], &expected[i], sizeof(ClipVertex)) != 0;
+        CHECK(differing == 0);
+        if (count > 3) {
+          for (int k = 0; k < 3; ++k) CHECK(out[3].varyings[position + k] == vertices[3].varyings[position + k]);
+        }
+      });
+    }
   }
 }
 
