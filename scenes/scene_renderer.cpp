@@ -192,6 +192,7 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     displacement.cull_back_faces = !shadow_pass && draw.command.state.cull == CullMode::kBack;
     if (shadow_pass) displacement.normals = DisplacementNormals::kNormalMap;  // the map is not read
     displacement.height_slope = draw.height_slope;
+    displacement.height_footprint = &draw.params.height;  // object.material.height in that layout
     // Uniform dicing dices every patch in view: it is bench-spec's D, the same work as llvmpipe's.
     displacement.occlusion_passes = !shadow_pass && occlusion_passes_ && DicesAdaptively(object, settings_);
     const bool quads = displacement.uniform && !object.quad_patches.empty();

@@ -59,6 +59,9 @@ struct DisplacementSettings {
   // pass skips the patches the depth of those before hides (BeginPass). Only for a draw that tests
   // and writes depth in a sequence of frames whose every draw does (Renderer::TileContinuity).
   bool occlusion_passes = false;
+  // The height map's kHeightFootprint packing (PackedTexture), if the caller has one: each
+  // micro-vertex's four texels are then one fetch (HeightMap::footprint; the same heights).
+  const TextureView* height_footprint = nullptr;
 };
 
 // Bound on |grad h| of the bilinear (and trilinear) height over uv, in height units per UV unit,
@@ -152,7 +155,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
   int EdgeLevel(uint32_t a, uint32_t b) const;
   // Adaptive: from the patch's projected area, at most the longest edge's level.
   int InnerLevel(const uint32_t (&corners)[3], const std::array<int, 3>& outer) const;
-  HeightMap Map() const { return {height_, settings_.convention}; }
+  HeightMap Map() const { return {height_, settings_.convention, settings_.height_footprint}; }
   // A patch's micro-vertices between interpolation and displacement: where each is, its LOD group
   // (the group's LOD in group_lod: for a triangle patch its corners, edge 0, 1, 2 and interior
   // each take one, a quad patch one for all) and for surface normals its uv gradients (per thread,

@@ -84,7 +84,8 @@ V WrappedFloor(V floor, V size, V inv_size) {
   return hn::Sub(floor, hn::Mul(hn::Floor(hn::Mul(floor, inv_size)), size));
 }
 
-void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const float* v, size_t count, float* out) {
+void BilinearHeightsRepeat(const TextureLevel& level, const uint32_t* footprint, const float* u, const float* v,
+                           size_t count, float* out) {
   const DF df;
   const DI di;
   const size_t lanes = hn::Lanes(df);
@@ -111,7 +112,12 @@ void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const floa
       return hn::Mul(hn::ConvertTo(df, hn::And(hn::BitCast(di, texel), byte)), to_unit);
     };
     VF h00, h10, h01, h11;
-    if (hn::AllTrue(di, hn::Eq(x1, hn::Add(x0, one_i)))) {  // no lane on the last column
+    if (footprint) {  // bytes 0..3: (x0, y0), (x1, y0), (x0, y1), (x1, y1); repeat wraps as the masks do
+      const VI word = hn::BitCast(di, GatherTexels(footprint, hn::Add(r0, x0)));
+      const auto byte_height = [&](VI bits) { return hn::Mul(hn::ConvertTo(df, hn::And(bits, byte)), to_unit); };
+      h00 = byte_height(word), h10 = byte_height(hn::ShiftRight<8>(word));
+      h01 = byte_height(hn::ShiftRight<16>(word)), h11 = byte_height(hn::ShiftRight<24>(word));
+    } else if (hn::AllTrue(di, hn::Eq(x1, hn::Add(x0, one_i)))) {  // no lane on the last column
       const TexelRow top = GatherTexelRow(texels, hn::Add(r0, x0)), bottom = GatherTexelRow(texels, hn::Add(r1, x0));
       h00 = height(top.left), h10 = height(top.right), h01 = height(bottom.left), h11 = height(bottom.right);
     } else {
@@ -135,12 +141,14 @@ void BilinearHeightsRepeat(const TextureLevel& level, const float* u, const floa
 #endif
 
 void BilinearHeightsImpl(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
-                         float* out) {
+                         float* out, const uint32_t* footprint) {
 #if HWY_TARGET != HWY_SCALAR
   if (RepeatsPowerOfTwo(level, wrap)) {
-    BilinearHeightsRepeat(level, u, v, count, out);
+    BilinearHeightsRepeat(level, footprint, u, v, count, out);
     return;
   }
+#else
+  (void)footprint;
 #endif
   for (size_t i = 0; i < count; ++i) out[i] = BilinearHeight(level, wrap, glm::vec2(u[i], v[i]));
 }
@@ -153,8 +161,8 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(BilinearHeightsImpl);
 void BilinearHeights(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
-                     float* out) {
-  HWY_DYNAMIC_DISPATCH(BilinearHeightsImpl)(level, wrap, u, v, count, out);
+                     float* out, const uint32_t* footprint) {
+  HWY_DYNAMIC_DISPATCH(BilinearHeightsImpl)(level, wrap, u, v, count, out, footprint);
 }
 
 namespace {
@@ -189,13 +197,25 @@ float HeightAt(const HeightMap& map, glm::vec2 uv, float lod) {
   return map.convention == HeightConvention::kDepth ? 1.0f - h : h;
 }
 
+namespace {
+// Level k of map.footprint, if it has one of level k's size.
+const uint32_t* FootprintOf(const HeightMap& map, int k) {
+  const TextureView* f = map.footprint;
+  const TextureLevel& level = map.texture.levels[k];
+  if (!f || !f->texels || k >= f->level_count || f->level_width[k] != level.width || f->level_height[k] != level.height) {
+    return nullptr;
+  }
+  return f->texels + f->level_offset[k];
+}
+}  // namespace
+
 void HeightsAt(const HeightMap& map, const float* u, const float* v, size_t count, float lod, float* out) {
   const MipBlend mip = MipBlendOf(map.texture, lod);
-  BilinearHeights(map.texture.levels[mip.l0], map.texture.wrap, u, v, count, out);
+  BilinearHeights(map.texture.levels[mip.l0], map.texture.wrap, u, v, count, out, FootprintOf(map, mip.l0));
   if (mip.t > 0.0f) {
     std::vector<float>& next = tls_scratch.next_level;
     next.resize(count);
-    BilinearHeights(map.texture.levels[mip.l1], map.texture.wrap, u, v, count, next.data());
+    BilinearHeights(map.texture.levels[mip.l1], map.texture.wrap, u, v, count, next.data(), FootprintOf(map, mip.l1));
     for (size_t i = 0; i < count; ++i) out[i] += (next[i] - out[i]) * mip.t;
   }
   if (map.convention == HeightConvention::kDepth) {

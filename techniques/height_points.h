@@ -13,6 +13,7 @@
 
 #include "techniques/surface_params.h"
 #include "techniques/texture.h"
+#include "techniques/texture_view.h"
 
 namespace knurl {
 
@@ -26,15 +27,20 @@ inline bool RepeatsPowerOfTwo(const TextureLevel& level, WrapMode wrap) {
 // Bilinear between the four texel centres around uv, wrapped by `wrap`; 0 at a non-finite uv.
 float BilinearHeight(const TextureLevel& level, WrapMode wrap, glm::vec2 uv);
 
-// out[i] = BilinearHeight(level, wrap, (u[i], v[i])) for i < count.
+// out[i] = BilinearHeight(level, wrap, (u[i], v[i])) for i < count. `footprint`, if not null: the
+// level in PackedTexture's kHeightFootprint layout (level.width x level.height words), from which a
+// point's four texels are one 32-bit fetch instead of two 64-bit ones (the same values).
 void BilinearHeights(const TextureLevel& level, WrapMode wrap, const float* u, const float* v, size_t count,
-                     float* out);
+                     float* out, const uint32_t* footprint = nullptr);
 
 // A height map as the displacement stage reads it: between the two mips around a LOD (clamped to
 // the chain, NaN read as 0), as a height whatever the map's convention (depth maps are flipped).
+// `footprint`, if the caller has one: the texture's kHeightFootprint packing (the same levels),
+// for BilinearHeights.
 struct HeightMap {
   const Texture& texture;
   HeightConvention convention;
+  const TextureView* footprint = nullptr;
 };
 float HeightAt(const HeightMap& map, glm::vec2 uv, float lod);
 

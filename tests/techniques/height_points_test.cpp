@@ -1,7 +1,8 @@
 // The displacement stage's batched heights (techniques/height_points.h) equal the one-point
 // reference bit for bit on every SIMD target, at ordinary, wrapped, huge and non-finite points, and
 // both are the bilinear blend of the four texels around the point; heights sampled by LOD group
-// equal the one-point trilinear height of each point's own LOD.
+// equal the one-point trilinear height of each point's own LOD, also when fetched from the
+// four-texel packing.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -112,15 +113,21 @@ TEST_CASE("heights sampled by LOD group equal each point's one-point trilinear h
       const HeightMap map{texture, convention};
       std::vector<float> expected(p.u.size());
       for (size_t i = 0; i < p.u.size(); ++i) expected[i] = HeightAt(map, glm::vec2(p.u[i], p.v[i]), group_lod[group[i]]);
-      INFO("wrap " << static_cast<int>(wrap) << (convention == HeightConvention::kDepth ? ", depth map" : ""));
-      ForEachTarget([&] {
-        std::vector<float> got(p.u.size() + 1, -1.0f);
-        HeightsInGroups(map, p.u.data(), p.v.data(), group.data(), p.u.size(), group_lod, got.data());
-        int differing = 0;
-        for (size_t i = 0; i < expected.size(); ++i) differing += std::memcmp(&got[i], &expected[i], sizeof(float)) != 0;
-        CHECK(differing == 0);
-        CHECK(got.back() == -1.0f);  // nothing past the points
-      });
+      // The same heights with the texture's four-texel packing beside it (the displacement stage's
+      // fetch; mirror's levels go point by point and never read it).
+      const PackedTexture footprint(texture, PackedTexture::Layout::kHeightFootprint);
+      for (const HeightMap& sampled : {map, HeightMap{texture, convention, &footprint.View()}}) {
+        INFO("wrap " << static_cast<int>(wrap) << (convention == HeightConvention::kDepth ? ", depth map" : "")
+                     << (sampled.footprint ? ", four-texel words" : ""));
+        ForEachTarget([&] {
+          std::vector<float> got(p.u.size() + 1, -1.0f);
+          HeightsInGroups(sampled, p.u.data(), p.v.data(), group.data(), p.u.size(), group_lod, got.data());
+          int differing = 0;
+          for (size_t i = 0; i < expected.size(); ++i) differing += std::memcmp(&got[i], &expected[i], sizeof(float)) != 0;
+          CHECK(differing == 0);
+          CHECK(got.back() == -1.0f);  // nothing past the points
+        });
+      }
     }
   }
   // The mips are really blended: a LOD between two levels gives neither level's height.
