@@ -399,14 +399,22 @@ struct MicroVertexBuilder {
     return vertices.varyings.data() + static_cast<size_t>(index) * kSurfaceVaryingCount;
   }
   // The same weights, in the same order, for varyings and gradients: shared points get equal bits.
+  // The corners' rows are looked up once and the sums kept in a local array: as far as GCC knew,
+  // each store to `out` could change the vertices' storage, so it reloaded the rows at every
+  // varying and kept the loop scalar (half of DiceTriangle's samples on bench-sphere's adaptive
+  // frame, perf).
   template <int kCount>
   void Blend(const uint32_t (&corners)[kCount], const float (&weights)[kCount], ClipVertex& out, glm::vec3& gu,
              glm::vec3& gv) const {
+    const float* rows[kCount];
+    for (int c = 0; c < kCount; ++c) rows[c] = Varyings(corners[c]);
+    float sums[kSurfaceVaryingCount];
     for (int k = 0; k < kSurfaceVaryingCount; ++k) {
       float sum = 0.0f;
-      for (int c = 0; c < kCount; ++c) sum += Varyings(corners[c])[k] * weights[c];
-      out.varyings[k] = sum;
+      for (int c = 0; c < kCount; ++c) sum += rows[c][k] * weights[c];
+      sums[k] = sum;
     }
+    std::copy(sums, sums + kSurfaceVaryingCount, out.varyings.begin());
     if (grad_u.empty()) return;
     gu = gv = glm::vec3(0.0f);
     for (int c = 0; c < kCount; ++c) gu += grad_u[corners[c]] * weights[c], gv += grad_v[corners[c]] * weights[c];
