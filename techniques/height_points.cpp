@@ -113,10 +113,9 @@ void BilinearHeightsRepeat(const TextureLevel& level, const uint32_t* footprint,
     };
     VF h00, h10, h01, h11;
     if (footprint) {  // bytes 0..3: (x0, y0), (x1, y0), (x0, y1), (x1, y1); repeat wraps as the masks do
-      const VI word = hn::BitCast(di, GatherTexels(footprint, hn::Add(r0, x0)));
-      const auto byte_height = [&](VI bits) { return hn::Mul(hn::ConvertTo(df, hn::And(bits, byte)), to_unit); };
-      h00 = byte_height(word), h10 = byte_height(hn::ShiftRight<8>(word));
-      h01 = byte_height(hn::ShiftRight<16>(word)), h11 = byte_height(hn::ShiftRight<24>(word));
+      const VU word = GatherTexels(footprint, hn::Add(r0, x0));
+      h00 = height(word), h10 = height(hn::ShiftRight<8>(word));
+      h01 = height(hn::ShiftRight<16>(word)), h11 = height(hn::ShiftRight<24>(word));
     } else if (hn::AllTrue(di, hn::Eq(x1, hn::Add(x0, one_i)))) {  // no lane on the last column
       const TexelRow top = GatherTexelRow(texels, hn::Add(r0, x0)), bottom = GatherTexelRow(texels, hn::Add(r1, x0));
       h00 = height(top.left), h10 = height(top.right), h01 = height(bottom.left), h11 = height(bottom.right);
