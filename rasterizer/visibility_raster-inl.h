@@ -113,8 +113,13 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
   for (size_t batch = 0; batch < 16 / n; ++batch) {
     MF cover = hn::FirstN(df, n);
     if (steps.int32) {  // BatchCoverage's int32 tests on the kept steps
+      // Without a branch per edge on whether it crosses the block, which goes either way from one
+      // block of a sliver to the next: an edge that does not cross is tested on 0 (its value there
+      // need not fit int32) and its lanes all kept.
       for (int i = 0; i < 3; ++i) {
-        if (be.partial & (1 << i)) cover = hn::And(cover, Int32EdgeCovers(be.e0[i], steps.step[batch][i]));
+        const int32_t crosses = -static_cast<int32_t>((be.partial >> i) & 1);  // all ones or 0
+        const MF test = Int32EdgeCovers(static_cast<int32_t>(be.e0[i]) & crosses, steps.step[batch][i]);
+        cover = hn::And(cover, hn::Or(test, hn::FirstN(df, n & ~static_cast<size_t>(static_cast<uint32_t>(crosses)))));
       }
     } else {
       cover = BatchCoverage(t, be, batch);
