@@ -124,17 +124,18 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
     } else {
       cover = BatchCoverage(t, be, batch);
     }
+    // No branch on whether any lane is left, covered or nearer: a sliver's blocks go either way,
+    // and the masked stores of a batch with none cost less than the branch's misses.
     VF lane_x, lane_y;
-    if (!ClippedToTile(job, px, py, batch, clip, cover, lane_x, lane_y)) continue;
+    ClippedToTile(job, px, py, batch, clip, cover, lane_x, lane_y);
     const VF rel_x = hn::Add(hn::Set(df, static_cast<float>(px - t.min_x)), lane_x);
     const VF rel_y = hn::Add(hn::Set(df, static_cast<float>(py - t.min_y)), lane_y);
     const VF depth = DepthAt(t, rel_x, rel_y);
     float* depth_ptr = job.depth + block_offset + batch * n;
     const MF active = hn::And(cover, hn::Lt(depth, hn::Load(df, depth_ptr)));  // GL_LESS
-    if (hn::AllFalse(df, active)) continue;
     uint64_t& word = owners.touched[block / 64];
     const uint64_t bit = uint64_t{1} << (block % 64);
-    if (!(word & bit)) {
+    if (!(word & bit) && !hn::AllFalse(df, active)) {  // first owner in the block: mostly not
       word |= bit;
       for (size_t i = 0; i < 16; i += n) hn::Store(hn::Set(di, kNoOwner), di, reinterpret_cast<int32_t*>(owners.of_pixel + block_offset + i));
     }
