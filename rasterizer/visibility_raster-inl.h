@@ -431,7 +431,9 @@ void RasterizeTileVisibleFirst(const TileShadeJob& job) {
         if (queued < n) continue;
         ShadeOwnedPixels(functor, job, pixels, owner_of, varying_count);
         queued -= n;
-        for (size_t q = 0; q < queued; ++q) pixels[q] = pixels[n + q], owner_of[q] = owner_of[n + q];
+        // The rest moves down a whole vector at a time (a loop over it ran 0 to n - 1 times).
+        hn::Store(hn::Load(di, pixels + n), di, pixels);
+        hn::Store(hn::Load(di, owner_of + n), di, owner_of);
       }
     }
   }
