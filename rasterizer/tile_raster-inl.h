@@ -243,10 +243,12 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   for (int c = 0; c < 4; ++c) store(w.channels[c], job.color + static_cast<size_t>(c) * kPixelsPerTile);
 }
 
-// Window depth at the lanes (pixel centre minus the triangle's reference point).
-HWY_INLINE VF DepthAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
-  const DF df;
-  const VF depth = hn::MulAdd(hn::Set(df, t.depth.dy), rel_y, hn::MulAdd(hn::Set(df, t.depth.dx), rel_x, hn::Set(df, t.depth.c)));
+// Window depth at the lanes (pixel centre minus the triangle's reference point), of any vector
+// size: one lane rounds as every lane of a full vector does.
+template <class D = DF>
+HWY_INLINE hn::Vec<D> DepthAt(const TriangleSetup& t, hn::Vec<D> rel_x, hn::Vec<D> rel_y) {
+  const D df;
+  const hn::Vec<D> depth = hn::MulAdd(hn::Set(df, t.depth.dy), rel_y, hn::MulAdd(hn::Set(df, t.depth.dx), rel_x, hn::Set(df, t.depth.c)));
   // GL clamps window z to the depth range: the float plane of a hostile sliver (w from 1e-7 to
   // 1e37 across it) can extrapolate far outside [0, 1] at a pixel centre, and such a fragment
   // must neither vanish nor draw over everything.

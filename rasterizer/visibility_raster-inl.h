@@ -150,19 +150,12 @@ HWY_INLINE void MarkVisible(const TileShadeJob& job, const TriangleSetup& t, uin
 // have such boxes, and their block tests (edges at up to four blocks, a vector of coverage each)
 // were a third of this pass on bench-sphere: boxes of up to four pixels so marked took 0.966x the
 // frame at 2 threads, and up to 4 x 4 (setup then also drops those that cover no centre) 0.982x
-// again. The depths are DepthAt's at the same relative coordinates (4 x 4 lanes: dx = lane % 4,
-// dy = lane / 4), so the frame is the same bit for bit. A block is marked touched even where the
-// depth test fails: pass 2 then finds no owner in it.
+// again. The depths are DepthAt's at the same relative coordinates, one lane at a time (a
+// vector of the box's 16, stored and read back, cost more for the one or two centres most cover),
+// so the frame is the same bit for bit. A block is marked touched even where the depth test
+// fails: pass 2 then finds no owner in it.
 HWY_INLINE void MarkCoveredCentres(const TileShadeJob& job, const TriangleSetup& t, uint32_t index, Owners& owners) {
-  const DF df;
-  const DI di;
-  const size_t n = hn::Lanes(df);
-  alignas(64) float depth_at[16];
-  for (size_t i = 0; i < 16; i += n) {
-    const VI lane = hn::Iota(di, static_cast<int32_t>(i));
-    const VF rel_x = hn::ConvertTo(df, hn::And(lane, hn::Set(di, 3))), rel_y = hn::ConvertTo(df, hn::ShiftRight<2>(lane));
-    hn::Store(DepthAt(t, rel_x, rel_y), df, depth_at + i);
-  }
+  const hn::CappedTag<float, 1> d1;
   const int tile_x1 = job.tile_x0 + job.tile_w - 1, tile_y1 = job.tile_y0 + job.tile_h - 1;
   for (uint32_t bits = t.covered_centres; bits != 0; bits &= bits - 1) {
     const int k = __builtin_ctz(bits);
@@ -177,9 +170,10 @@ HWY_INLINE void MarkCoveredCentres(const TileShadeJob& job, const TriangleSetup&
       std::fill_n(owners.of_pixel + block * 16, 16, static_cast<uint32_t>(kNoOwner));
     }
     // Without a branch on the depth test, which goes either way from one micro-triangle to the next.
+    const float depth = hn::GetLane(DepthAt<decltype(d1)>(t, hn::Set(d1, static_cast<float>(k & 3)), hn::Set(d1, static_cast<float>(k >> 2))));
     const float old_depth = job.depth[offset];
-    const bool nearer = depth_at[k] < old_depth;  // GL_LESS
-    job.depth[offset] = nearer ? depth_at[k] : old_depth;
+    const bool nearer = depth < old_depth;  // GL_LESS
+    job.depth[offset] = nearer ? depth : old_depth;
     owners.of_pixel[offset] = nearer ? index : owners.of_pixel[offset];
   }
 }
