@@ -16,8 +16,10 @@ constexpr size_t kMaxArenaBytes = size_t{1} << 32;
 void Binner::Reset(const BinnerConfig& config) {
   for (int tile : touched_tiles_) tile_lists_[tile].clear();
   touched_tiles_.clear();
+  std::fill(touched_bits_.begin(), touched_bits_.end(), 0);
   config_ = config;
   tile_lists_.resize(static_cast<size_t>(config.tiles_x) * config.tiles_y);
+  touched_bits_.resize((tile_lists_.size() + 63) / 64);
   // Rounded to 8 bytes so every record's int64 edge constants stay aligned.
   record_bytes_ = (TriangleSetupBytes(config.varying_count) + 7) & ~size_t{7};
   arena_used_ = 0;  // the storage stays: records are written over, never zeroed
@@ -73,7 +75,7 @@ void Binner::Bin(size_t offset) {
     for (int tx = tx0; tx <= tx1; ++tx) {
       const int tile = ty * config_.tiles_x + tx;
       auto& list = tile_lists_[tile];
-      if (list.empty()) touched_tiles_.push_back(tile);
+      if (list.empty()) touched_tiles_.push_back(tile), touched_bits_[tile / 64] |= uint64_t{1} << (tile % 64);
       list.push_back(static_cast<uint32_t>(offset));
     }
   }

@@ -39,6 +39,9 @@ class Binner {
 
   // Triangles binned to `tile`, as byte offsets into Arena().
   const std::vector<uint32_t>& TileList(int tile) const { return tile_lists_[tile]; }
+  // Whether TileList(tile) is not empty, from a bit per tile: a frame's tiles ask each chunk, and
+  // the lists' own headers (24 bytes a tile in every chunk's binner) were a cache miss each.
+  bool Touches(int tile) const { return (touched_bits_[tile / 64] >> (tile % 64)) & 1; }
   const std::byte* Arena() const { return arena_.data(); }
   size_t ArenaBytes() const { return arena_used_; }
   size_t SubmittedTriangles() const { return submitted_; }
@@ -61,6 +64,7 @@ class Binner {
   size_t arena_used_ = 0;
   std::vector<std::vector<uint32_t>> tile_lists_;
   std::vector<int> touched_tiles_;  // tiles with a non-empty list, to clear them cheaply
+  std::vector<uint64_t> touched_bits_;  // the same, a bit per tile
   size_t submitted_ = 0;
   size_t set_up_ = 0;
 };

@@ -194,8 +194,8 @@ FrameStats Renderer::RenderFrame(FrameBuffer& target, const ClearColor& clear,
       job.output = output;
       for (size_t i = first; i < last; ++i) {
         const Binner& binner = binner_of(wave, i);
+        if (!binner.Touches(tile)) continue;
         const auto& list = binner.TileList(tile);
-        if (list.empty()) continue;
         if (scratch) scratch->holds_clear = false;  // shaded from here on
         if (!scratch && pending[tile]) clear_storage(tile, tile_y0);
         const DrawCommand& draw = draws[chunks[i].draw];
