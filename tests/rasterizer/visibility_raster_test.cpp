@@ -3,6 +3,7 @@
 // the same owner per pixel (the first of the nearest), varyings and quad derivatives.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 #include <hwy/targets.h>
@@ -50,14 +51,45 @@ std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned
   return vertices;
 }
 
+// Slivers `length` pixels long and about a pixel wide at random angles, as displacement stretches
+// micro-triangles on a silhouette: boxes of up to length x length pixels, most wider than setup's
+// centre tests, so the first pass walks their blocks; every other one has the corners of the one
+// before, at the same depth or another.
+std::vector<ClipVertex> Slivers(int count, double length, int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), angle(0.0, 6.2831853);
+  std::uniform_real_distribution<float> depth(0.1f, 0.9f), clip_w(0.5f, 4.0f), value(-3.0f, 3.0f);
+  std::vector<ClipVertex> vertices;
+  for (int t = 0; t < count; ++t) {
+    const float z = depth(rng);
+    const glm::dvec2 centre(px(rng), py(rng));
+    const double a = angle(rng);
+    const glm::dvec2 along(std::cos(a) * length * 0.5, std::sin(a) * length * 0.5), across(-along.y / length, along.x / length);
+    const glm::dvec2 corners[3] = {centre - along, centre + along, centre + across * 1.4};
+    for (int k = 0; k < 3; ++k) {
+      ClipVertex v;
+      if (t % 2 == 1) {
+        v = vertices[vertices.size() - 3];
+        if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
+      } else {
+        v = ScreenVertex(corners[k].x, corners[k].y, w, h, z, clip_w(rng));
+      }
+      for (int k = 0; k < kDerivativeTestVaryings; ++k) v.varyings[k] = value(rng);
+      vertices.push_back(v);
+    }
+  }
+  return vertices;
+}
+
 }  // namespace
 
 TEST_CASE("micro-triangles shaded visibility first give the frame quad shading gives", "[raster][visibility]") {
   const int w = 203, h = 141;  // partial tiles on the right and bottom
-  // Pixel-sized triangles (the two-pass path), and larger ones, which go to quad shading.
-  const auto size = GENERATE(1.5, 40.0);
-  const bool micro = size < 2.0;
-  const std::vector<ClipVertex> vertices = Triangles(micro ? 80000 : 1500, size, w, h, 7);
+  // Pixel-sized triangles and 14-pixel slivers (the two-pass path), and larger triangles, which go
+  // to quad shading.
+  const auto size = GENERATE(1.5, 14.0, 40.0);
+  const bool micro = size < 20.0, slivers = size == 14.0;
+  const std::vector<ClipVertex> vertices = slivers ? Slivers(40000, size, w, h, 11) : Triangles(micro ? 80000 : 1500, size, w, h, 7);
   for (int64_t target : RunnableTargets()) {
     hwy::SetSupportedTargetsForTest(target);
     const FrameBuffer quads = Render(vertices, QuadShadedDerivativesShader(), w, h);
@@ -74,7 +106,8 @@ TEST_CASE("micro-triangles shaded visibility first give the frame quad shading g
         sloped += a.g != 0.0f && a.b != 0.0f;
       }
     }
-    INFO("target " << TargetName(target) << ", triangles of " << size << " px: " << differing << " pixels differ");
+    INFO("target " << TargetName(target) << ", " << (slivers ? "slivers" : "triangles") << " of " << size << " px: " << differing
+                   << " pixels differ");
     CHECK(covered > w * h / 2);
     CHECK(sloped > covered / 2);
     CHECK(differing == 0);
