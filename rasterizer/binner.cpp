@@ -14,9 +14,12 @@ namespace knurl {
 constexpr size_t kMaxArenaBytes = size_t{1} << 32;
 
 void Binner::Reset(const BinnerConfig& config) {
-  for (int tile : touched_tiles_) tile_lists_[tile].clear();
-  touched_tiles_.clear();
-  std::fill(touched_bits_.begin(), touched_bits_.end(), 0);
+  for (size_t word = 0; word < touched_bits_.size(); ++word) {
+    for (uint64_t bits = touched_bits_[word]; bits != 0; bits &= bits - 1) {
+      tile_lists_[word * 64 + static_cast<size_t>(__builtin_ctzll(bits))].clear();
+    }
+    touched_bits_[word] = 0;
+  }
   config_ = config;
   tile_lists_.resize(static_cast<size_t>(config.tiles_x) * config.tiles_y);
   touched_bits_.resize((tile_lists_.size() + 63) / 64);
@@ -75,7 +78,7 @@ void Binner::Bin(size_t offset) {
     for (int tx = tx0; tx <= tx1; ++tx) {
       const int tile = ty * config_.tiles_x + tx;
       auto& list = tile_lists_[tile];
-      if (list.empty()) touched_tiles_.push_back(tile), touched_bits_[tile / 64] |= uint64_t{1} << (tile % 64);
+      touched_bits_[tile / 64] |= uint64_t{1} << (tile % 64);
       list.push_back(static_cast<uint32_t>(offset));
     }
   }

@@ -63,8 +63,7 @@ class Binner {
   std::vector<std::byte> arena_;  // records in [0, arena_used_)
   size_t arena_used_ = 0;
   std::vector<std::vector<uint32_t>> tile_lists_;
-  std::vector<int> touched_tiles_;  // tiles with a non-empty list, to clear them cheaply
-  std::vector<uint64_t> touched_bits_;  // the same, a bit per tile
+  std::vector<uint64_t> touched_bits_;  // a bit per tile with a non-empty list (Touches; Reset clears those)
   size_t submitted_ = 0;
   size_t set_up_ = 0;
 };
