@@ -3,6 +3,7 @@
 // the same owner per pixel (the first of the nearest), varyings and quad derivatives.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -21,55 +22,24 @@ FrameBuffer Render(const std::vector<ClipVertex>& vertices, TileShadeFn shader, 
   return RenderWith(source, shader, w, h);
 }
 
-// `count` triangles about `size` pixels across at random places, depths and clip w (so varyings are
-// perspective-correct and their derivatives vary); every other one has the corners of the one
-// before, at the same depth or another, so pixels are owned by the first of equals and by nearer
-// triangles drawn later.
-std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned seed) {
+// `count` triangles at random places, depths and clip w (so varyings are perspective-correct and
+// their derivatives vary), each of the corners `shape(rng, centre)` gives; every other one has the
+// corners of the one before, at the same depth or another, so pixels are owned by the first of
+// equals and by nearer triangles drawn later.
+template <class Shape>
+std::vector<ClipVertex> RandomTriangles(int count, int w, int h, unsigned seed, const Shape& shape) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), jitter(-0.25 * size, 0.25 * size);
+  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0);
   std::uniform_real_distribution<float> depth(0.1f, 0.9f), clip_w(0.5f, 4.0f), value(-3.0f, 3.0f);
   std::vector<ClipVertex> vertices;
   for (int t = 0; t < count; ++t) {
     const float z = depth(rng);
     const glm::dvec2 centre(px(rng), py(rng));
+    const std::array<glm::dvec2, 3> corners = shape(rng, centre);
     for (int k = 0; k < 3; ++k) {
       ClipVertex v;
       if (t % 2 == 1) {
         v = vertices[vertices.size() - 3];  // the same corner of the triangle before
-        if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
-      } else {
-        // Corners `size` pixels apart each way, jittered by up to a quarter of it: a box of at
-        // least size / 2 each way (beyond 256 pixels once size is 40).
-        const glm::dvec2 corner = glm::dvec2(k == 1 ? size : -size, k == 2 ? size : -size) * 0.5;
-        v = ScreenVertex(centre.x + corner.x + jitter(rng), centre.y + corner.y + jitter(rng), w, h, z, clip_w(rng));
-      }
-      for (int k = 0; k < kDerivativeTestVaryings; ++k) v.varyings[k] = value(rng);
-      vertices.push_back(v);
-    }
-  }
-  return vertices;
-}
-
-// Slivers `length` pixels long and about a pixel wide at random angles, as displacement stretches
-// micro-triangles on a silhouette: boxes of up to length x length pixels, most wider than setup's
-// centre tests, so the first pass walks their blocks; every other one has the corners of the one
-// before, at the same depth or another.
-std::vector<ClipVertex> Slivers(int count, double length, int w, int h, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> px(-4.0, w + 4.0), py(-4.0, h + 4.0), angle(0.0, 6.2831853);
-  std::uniform_real_distribution<float> depth(0.1f, 0.9f), clip_w(0.5f, 4.0f), value(-3.0f, 3.0f);
-  std::vector<ClipVertex> vertices;
-  for (int t = 0; t < count; ++t) {
-    const float z = depth(rng);
-    const glm::dvec2 centre(px(rng), py(rng));
-    const double a = angle(rng);
-    const glm::dvec2 along(std::cos(a) * length * 0.5, std::sin(a) * length * 0.5), across(-along.y / length, along.x / length);
-    const glm::dvec2 corners[3] = {centre - along, centre + along, centre + across * 1.4};
-    for (int k = 0; k < 3; ++k) {
-      ClipVertex v;
-      if (t % 2 == 1) {
-        v = vertices[vertices.size() - 3];
         if (t % 4 == 3) v.clip.z = (2.0f * z - 1.0f) * v.clip.w;
       } else {
         v = ScreenVertex(corners[k].x, corners[k].y, w, h, z, clip_w(rng));
@@ -79,6 +49,31 @@ std::vector<ClipVertex> Slivers(int count, double length, int w, int h, unsigned
     }
   }
   return vertices;
+}
+
+// Triangles about `size` pixels across: corners `size` pixels apart each way, jittered by up to a
+// quarter of it, a box of at least size / 2 each way (beyond 256 pixels once size is 40).
+std::vector<ClipVertex> Triangles(int count, double size, int w, int h, unsigned seed) {
+  return RandomTriangles(count, w, h, seed, [size](std::mt19937& rng, glm::dvec2 centre) {
+    std::uniform_real_distribution<double> jitter(-0.25 * size, 0.25 * size);
+    std::array<glm::dvec2, 3> corners;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec2 corner = glm::dvec2(k == 1 ? size : -size, k == 2 ? size : -size) * 0.5;
+      corners[k] = centre + corner + glm::dvec2(jitter(rng), jitter(rng));
+    }
+    return corners;
+  });
+}
+
+// Slivers `length` pixels long and about a pixel wide at random angles, as displacement stretches
+// micro-triangles on a silhouette: boxes of up to length x length pixels, most wider than setup's
+// centre tests, so the first pass walks their blocks.
+std::vector<ClipVertex> Slivers(int count, double length, int w, int h, unsigned seed) {
+  return RandomTriangles(count, w, h, seed, [length](std::mt19937& rng, glm::dvec2 centre) {
+    const double a = std::uniform_real_distribution<double>(0.0, 6.2831853)(rng);
+    const glm::dvec2 along = glm::dvec2(std::cos(a), std::sin(a)) * (length * 0.5), across(-std::sin(a) * 0.5, std::cos(a) * 0.5);
+    return std::array<glm::dvec2, 3>{centre - along, centre + along, centre + across * 1.4};
+  });
 }
 
 }  // namespace
