@@ -37,6 +37,21 @@ using MF = hn::Mask<DF>;
 HWY_INLINE VF Ddx(VF v) { return hn::Sub(hn::Broadcast<1>(v), hn::Broadcast<0>(v)); }
 HWY_INLINE VF Ddy(VF v) { return hn::Sub(hn::Broadcast<2>(v), hn::Broadcast<0>(v)); }
 
+// Bit i: lane i of `mask` (of up to 16 lanes). On AVX-512 the mask register itself, not a store of
+// its bytes and their reloads.
+template <class D>
+HWY_INLINE uint32_t LaneBitsOf(D d, hn::Mask<D> mask) {
+  static_assert(hn::MaxLanes(D()) <= 16);
+#if HWY_TARGET <= HWY_AVX3
+  (void)d;
+  return static_cast<uint32_t>(mask.raw);
+#else
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, mask, bits);
+  return bits[0] | uint32_t{bits[1]} << 8;
+#endif
+}
+
 // The fragments of one batch. Varyings are interpolated only when asked for, from the triangle's
 // planes; a batch packed from quads of several triangles carries them interpolated instead.
 struct Fragments {

@@ -35,7 +35,23 @@ struct StripQuads {
   VI pixels;   // bit p: pixel p of the quad (lane order of a quad) is covered
   alignas(64) int32_t offsets[16];  // `offset`, for scalar use
   size_t count;
+  // Bit 4 l + p: pixel p of the strip's lane l (not compressed) is covered. Lane l's pixels are the
+  // strip's 4 l .. 4 l + 3 in the tile buffers' order, so this is the strip's pixels from
+  // `first_pixel` on.
+  uint64_t pixel_bits;
+  size_t first_pixel;
 };
+
+// Bit l of `bits` (l < 16) moved to bit 4 l.
+HWY_INLINE uint64_t SpreadToNibbles(uint32_t bits) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2  // with BMI2
+  return _pdep_u64(bits, 0x1111111111111111u);
+#else
+  uint64_t spread = 0;
+  for (int l = 0; l < 16; ++l) spread |= uint64_t{(bits >> l) & 1u} << (4 * l);
+  return spread;
+#endif
+}
 
 // Whether triangle t's edges stay exact in int32 over its strips: see kStripEdgeStepLimit.
 HWY_INLINE bool StripEdgesFitInt32(const TriangleSetup& t) {
@@ -71,6 +87,9 @@ HWY_INLINE void CoverStrip(const TriangleSetup& t, const int32_t (&e0)[3], int b
   const MI any = hn::Or(hn::Or(cover[0], cover[1]), hn::Or(cover[2], cover[3]));
   s.count = hn::CountTrue(di, any);
   if (s.count == 0) return;
+  s.first_pixel = static_cast<size_t>(by * kQuadBlocksPerTileSide + bx) * 16;
+  s.pixel_bits = 0;
+  for (int p = 0; p < 4; ++p) s.pixel_bits |= SpreadToNibbles(LaneBitsOf(di, cover[p])) << p;
   const VI pixels = hn::Or(hn::Or(hn::IfThenElseZero(cover[0], hn::Set(di, 1)), hn::IfThenElseZero(cover[1], hn::Set(di, 2))),
                            hn::Or(hn::IfThenElseZero(cover[2], hn::Set(di, 4)), hn::IfThenElseZero(cover[3], hn::Set(di, 8))));
   const VI offset = hn::Add(hn::Set(di, (by * kQuadBlocksPerTileSide + bx) * 16), hn::ShiftLeft<2>(hn::Iota(di, 0)));

@@ -18,10 +18,10 @@
 //     static constexpr size_t kGroupBatches = G;
 //     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
 // and the tile raster collects up to G batches (full or packed), shades them, then writes them.
-// A pending packed batch or group takes a new batch only if they share no pixel (batches of one
-// triangle never do); otherwise it is shaded and written first, before the new batch's early
-// depth test reads the depth buffer. Either way the frame is the one batches shaded in order would
-// give.
+// What is collected takes a new batch only if they share no pixel (batches of one triangle never
+// do; a bit per pixel of the tile records the collected ones); otherwise it is shaded and written
+// first, before the new batch's early depth test reads the depth buffer. Either way the frame is
+// the one batches shaded in order would give.
 #if defined(KNURL_RASTERIZER_TILE_RASTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef KNURL_RASTERIZER_TILE_RASTER_INL_H_
 #undef KNURL_RASTERIZER_TILE_RASTER_INL_H_
@@ -270,18 +270,18 @@ class BatchShader {
  public:
   BatchShader(const Functor& functor, const TileShadeJob& job) : functor_(functor), job_(job) {}
 
-  // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: a
-  // collected batch with one of its pixels must be written first.
+  // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: what
+  // is collected must be written first if it holds one of its pixels. Such pixels come from
+  // overlapping triangles only, so everything is written then.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
-    if (!HasPending()) return;
-    const uint32_t cover_lanes = LaneBits(cover);
-    WriteSharing([&](const Pending& p) { return SharesPixel(p, pixel_offset, cover_lanes); });
+    if (marked_ && (CollectedFrom(pixel_offset) & LaneBits(cover)) != 0) WriteCollected();
   }
 
-  // The same for a strip's covered quads.
+  // The same for a strip's covered quads. One test of the strip's pixels against the collected
+  // ones: comparing each pending batch's quads with the strip's had cost a twentieth of
+  // bench-sphere T's frame (without any test, 0.95x); this test, 0.977x.
   HWY_INLINE void BeforeStripDepthTest(const StripQuads& s) {
-    if (!HasPending()) return;
-    WriteSharing([&](const Pending& p) { return SharesStripPixel(p, s); });
+    if (marked_ && (CollectedFrom(s.first_pixel) & s.pixel_bits) != 0) WriteCollected();
   }
 
   // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group, the
@@ -403,7 +403,7 @@ class BatchShader {
   // idle quads. That costs the interpolation of every varying once, less than a shading functor
   // spends on the idle quads (README, tile raster, measures both).
   HWY_INLINE void EndTriangle(const TriangleSetup& t) {
-    if (count_ != 0) group_holds_earlier_ = true;
+    MarkCollected();
     if (packed_.quads == 0 || packed_in_.varyings) return;
     const int varying_count = t.varying_count;
     for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
@@ -432,35 +432,51 @@ class BatchShader {
     size_t quad_offset[kQuads];
   };
 
-  // Whether anything collected could hold a pixel of the triangle being rasterized: only a packed
-  // batch carried over from an earlier triangle, or a group holding one or an earlier triangle's
-  // batches. A large triangle's group holds only its own, so most of its batches skip the check
-  // (bench-wall T 0.931x the frame).
-  HWY_INLINE bool CarriesPacked() const { return packed_.quads != 0 && packed_in_.varyings != nullptr; }
-  HWY_INLINE bool GroupHoldsEarlier() const { return count_ != 0 && group_holds_earlier_; }
-  HWY_INLINE bool HasPending() const { return CarriesPacked() || GroupHoldsEarlier(); }
+  // Flush for the depth tests' rare shared pixel, out of line: inlined at both tests, the shading
+  // and writing made the packing around them slower (bench-sphere T 1.01x).
+  HWY_NOINLINE __attribute__((cold)) void WriteCollected() { Flush(); }
 
-  // Shades and writes the carried packed batch, then the group, if `shares(pending)` says it holds
-  // a pixel the next batch covers.
-  template <class Shares>
-  HWY_INLINE void WriteSharing(const Shares& shares) {
-    if (CarriesPacked() && shares(packed_)) ShadePacked();
-    if constexpr (kGroup > 1) {
-      if (!GroupHoldsEarlier()) return;
-      for (size_t i = 0; i < count_; ++i) {
-        if (shares(pending_[i])) {
-          ShadeGroup();
-          return;
-        }
-      }
+  // The collected pixels from tile buffer offset `first` on, bit i for pixel first + i.
+  // Without branches on where `first` falls in its word: strips start at any block.
+  HWY_INLINE uint64_t CollectedFrom(size_t first) const {
+    const size_t word = first / 64;
+    const unsigned __int128 pair = static_cast<unsigned __int128>(collected_pixels_[word + 1]) << 64 | collected_pixels_[word];
+    return static_cast<uint64_t>(pair >> (first % 64));
+  }
+  // Sets (or clears) the bits of p's active lanes: of every place of a packed batch, without a loop
+  // of 1 to kQuads steps (those beyond p.quads have no lane bits and offsets in the tile).
+  template <bool kSet = true>
+  HWY_INLINE void MarkPixelsOf(const Pending& p) {
+    const auto mark = [&](size_t first, uint64_t lanes) {
+      uint64_t& word = collected_pixels_[first / 64];
+      word = kSet ? word | lanes << (first % 64) : word & ~(lanes << (first % 64));
+    };
+    if (p.quads == 0) {
+      mark(p.quad_offset[0], p.lanes);
+      return;
     }
+    for (size_t q = 0; q < kQuads; ++q) mark(p.quad_offset[q], (p.lanes >> (4 * q)) & 0xFu);
+  }
+  // At the end of a triangle, the pixels of what stays collected, for the next triangles' tests
+  // (one triangle's batches never share a pixel, so its own need no bits while it is rasterized).
+  HWY_INLINE void MarkCollected() {
+    for (size_t i = 0; i < count_; ++i) MarkPixelsOf(pending_[i]);
+    if (packed_.quads != 0) MarkPixelsOf(packed_);
+    marked_ = marked_ || count_ != 0 || packed_.quads != 0;
+  }
+  // Once the group is written, only the packed batch's quads stay collected: the bits start again
+  // from those, not cleared batch by batch. (Called while the packed batch itself is written, it
+  // marks that one's pixels needlessly.)
+  HWY_INLINE void AfterGroupWrite() {
+    if (!marked_) return;
+    // Vector stores: the fill compiled to `rep stos`, whose start-up cost came with every group.
+    const hn::ScalableTag<uint64_t> d64;
+    for (size_t i = 0; i + hn::Lanes(d64) <= kPixelsPerTile / 64; i += hn::Lanes(d64)) hn::Store(hn::Zero(d64), d64, collected_pixels_ + i);
+    marked_ = packed_.quads != 0;
+    if (marked_) MarkPixelsOf(packed_);
   }
 
-  static HWY_INLINE uint32_t LaneBits(MF mask) {
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(DF(), mask, bits);
-    return bits[0] | uint32_t{bits[1]} << 8;
-  }
+  static HWY_INLINE uint32_t LaneBits(MF mask) { return LaneBitsOf(DF(), mask); }
 
   // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
   static HWY_INLINE uint32_t QuadsOf(uint32_t lanes) {
@@ -469,51 +485,21 @@ class BatchShader {
     return quads;
   }
 
-  static HWY_INLINE bool SharesPixel(const Pending& p, size_t pixel_offset, uint32_t cover_lanes) {
-    if (p.quads == 0) return p.quad_offset[0] == pixel_offset && (p.lanes & cover_lanes) != 0;
-    for (size_t q = 0; q < p.quads; ++q) {
-      const size_t into = p.quad_offset[q] - pixel_offset;  // wraps when below: then never < 4 * kQuads
-      if (into >= 4 * kQuads) continue;
-      if ((p.lanes >> (4 * q)) & (cover_lanes >> into) & 0xFu) return true;
-    }
-    return false;
-  }
-
-  // Whether p has a pixel of one of the strip's covered quads, for all of them at once.
-  static HWY_INLINE bool SharesStripPixel(const Pending& p, const StripQuads& s) {
-    const DU du;
-    const VU offset = hn::BitCast(du, s.offset), pixels = hn::BitCast(du, s.pixels);
-    // Any common bit (Highway's TestBit asks for all of them on AVX2).
-    const auto any_common = [&](VU a, VU b) { return hn::Ne(hn::And(a, b), hn::Zero(du)); };
-    hn::Mask<DU> shared;
-    if (p.quads == 0) {  // lane i of a whole batch is pixel quad_offset[0] + i
-      const VU into = hn::Sub(offset, hn::Set(du, static_cast<uint32_t>(p.quad_offset[0])));  // wraps when below
-      const VU lanes = hn::Set(du, p.lanes) >> hn::Min(into, hn::Set(du, 31));
-      shared = hn::And(hn::Lt(into, hn::Set(du, 4 * kQuads)), any_common(lanes, pixels));
-    } else {
-      shared = hn::FirstN(du, 0);
-      for (size_t q = 0; q < p.quads; ++q) {
-        const VU quad_lanes = hn::Set(du, (p.lanes >> (4 * q)) & 0xFu);
-        shared = hn::Or(shared, hn::And(hn::Eq(offset, hn::Set(du, static_cast<uint32_t>(p.quad_offset[q]))),
-                                        any_common(quad_lanes, pixels)));
-      }
-    }
-    return !hn::AllFalse(du, hn::And(shared, hn::FirstN(du, s.count)));
-  }
-
   HWY_INLINE void Shade(const Fragments& in, const Pending& where) {
     if constexpr (kGroup == 1) {
       FragmentOutput out;
       out.keep = in.active;
       functor_(in, out);
       Write(in, out, where);
+      // Without groups only the packed batch is collected (whole batches are written as they come):
+      // clearing its bits clears them all.
+      if (where.quads != 0 && marked_) MarkPixelsOf<false>(where), marked_ = false;
     } else {
       FragmentBatch& b = batches_[count_];
       if (&in != &b.in) b.in = in;
       if (in.varyings) {  // a packed batch: the next one is packed into packed_varyings_
         std::copy(in.varyings, in.varyings + packed_varying_count_, group_varyings_[count_]);
         b.in.varyings = group_varyings_[count_];
-        group_holds_earlier_ = true;  // it carries quads of earlier triangles
       }
       b.out.keep = in.active;
       pending_[count_] = where;
@@ -527,7 +513,7 @@ class BatchShader {
       functor_.ShadeGroup(batches_, count_);
       for (size_t i = 0; i < count_; ++i) Write(batches_[i].in, batches_[i].out, pending_[i]);
       count_ = 0;
-      group_holds_earlier_ = false;
+      AfterGroupWrite();
     }
   }
 
@@ -608,7 +594,11 @@ class BatchShader {
   VF group_varyings_[kGroup > 1 ? kGroup : 1][kMaxVaryings];  // of the packed batches in the group
   Pending pending_[kGroup];
   size_t count_ = 0;
-  bool group_holds_earlier_ = false;  // see HasPending
+  // Bit i of word w: pixel 64 w + i (tile buffer order) may belong to an active lane of the packed
+  // batch or of the group, not written yet. Every such pixel that earlier triangles left collected
+  // has its bit set (MarkCollected). One word more for a strip that ends past the last.
+  alignas(64) uint64_t collected_pixels_[kPixelsPerTile / 64 + 1] = {};
+  bool marked_ = false;  // some bit of collected_pixels_ may be set
 };
 
 // `cover` clipped to the tile's part of the viewport when `clip`, for the lanes of batch `batch` of
