@@ -87,12 +87,13 @@ HWY_INLINE void CoverStrip(const TriangleSetup& t, const int32_t (&e0)[3], int b
   const MI any = hn::Or(hn::Or(cover[0], cover[1]), hn::Or(cover[2], cover[3]));
   s.count = hn::CountTrue(di, any);
   if (s.count == 0) return;
-  s.first_pixel = static_cast<size_t>(by * kQuadBlocksPerTileSide + bx) * 16;
+  const int first_pixel = (by * kQuadBlocksPerTileSide + bx) * 16;
+  s.first_pixel = static_cast<size_t>(first_pixel);
   s.pixel_bits = 0;
   for (int p = 0; p < 4; ++p) s.pixel_bits |= SpreadToNibbles(LaneBitsOf(di, cover[p])) << p;
   const VI pixels = hn::Or(hn::Or(hn::IfThenElseZero(cover[0], hn::Set(di, 1)), hn::IfThenElseZero(cover[1], hn::Set(di, 2))),
                            hn::Or(hn::IfThenElseZero(cover[2], hn::Set(di, 4)), hn::IfThenElseZero(cover[3], hn::Set(di, 8))));
-  const VI offset = hn::Add(hn::Set(di, (by * kQuadBlocksPerTileSide + bx) * 16), hn::ShiftLeft<2>(hn::Iota(di, 0)));
+  const VI offset = hn::Add(hn::Set(di, first_pixel), hn::ShiftLeft<2>(hn::Iota(di, 0)));
   s.x = hn::Compress(hn::Add(qx, hn::Set(di, 4 * bx)), any);
   s.y = hn::Compress(hn::Add(qy, hn::Set(di, 4 * by)), any);
   s.pixels = hn::Compress(pixels, any);

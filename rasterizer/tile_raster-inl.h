@@ -206,13 +206,12 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
   const DF df;
   const BatchWrite w = ResultOf<Functor>(job, in, out, old_depth);
   if (hn::AllFalse(df, w.write)) return;
-  uint8_t bits[8] = {};
-  hn::StoreMaskBits(df, w.write, bits);
+  const uint32_t write_lanes = LaneBitsOf(df, w.write);
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
   // Each quad's 128 bits straight from the register, under its four bits of the write mask (a
   // masked store of no lane writes nothing), instead of through a store and reloads.
-  const __mmask8 quad_mask[4] = {static_cast<__mmask8>(bits[0] & 0xFu), static_cast<__mmask8>(bits[0] >> 4),
-                                 static_cast<__mmask8>(bits[1] & 0xFu), static_cast<__mmask8>(bits[1] >> 4)};
+  const __mmask8 quad_mask[4] = {static_cast<__mmask8>(write_lanes & 0xFu), static_cast<__mmask8>((write_lanes >> 4) & 0xFu),
+                                 static_cast<__mmask8>((write_lanes >> 8) & 0xFu), static_cast<__mmask8>(write_lanes >> 12)};
   const auto store = [&](auto lanes, auto* base) {  // float or word lanes
     const __m512 v = hn::BitCast(df, lanes).raw;
     _mm_mask_storeu_ps(base + quad_offset[0], quad_mask[0], _mm512_castps512_ps128(v));
@@ -228,7 +227,7 @@ HWY_INLINE void WriteQuads(const TileShadeJob& job, const Fragments& in, const F
     alignas(64) T lanes[hn::MaxLanes(DF())];
     hn::Store(v, d, lanes);
     for (size_t q = 0; q < quads; ++q) {
-      const uint8_t quad_bits = static_cast<uint8_t>((bits[q / 2] >> (4 * (q % 2))) & 0xFu);
+      const uint8_t quad_bits = static_cast<uint8_t>((write_lanes >> (4 * q)) & 0xFu);
       if (quad_bits == 0) continue;
       StoreToTile(hn::Load(dq, lanes + 4 * q), hn::LoadMaskBits(dq, &quad_bits), dq, base + quad_offset[q]);
     }
@@ -274,7 +273,7 @@ class BatchShader {
   // is collected must be written first if it holds one of its pixels. Such pixels come from
   // overlapping triangles only, so everything is written then.
   HWY_INLINE void BeforeDepthTest(size_t pixel_offset, MF cover) {
-    if (marked_ && (CollectedFrom(pixel_offset) & LaneBits(cover)) != 0) WriteCollected();
+    if (marked_ && (CollectedFrom(pixel_offset) & LaneBitsOf(DF(), cover)) != 0) WriteCollected();
   }
 
   // The same for a strip's covered quads. One test of the strip's pixels against the collected
@@ -302,7 +301,7 @@ class BatchShader {
   // `varying_count`: how many varyings the batch's triangle has (they are interpolated when its
   // quads are packed).
   HWY_INLINE void Submit(const Fragments& in, VF old_depth, size_t pixel_offset, int varying_count) {
-    const uint32_t lanes = LaneBits(in.active);
+    const uint32_t lanes = LaneBitsOf(DF(), in.active);
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
     const uint32_t quads = lanes == kAllLanes ? kAllQuads : QuadsOf(lanes);
     if (kQuads == 1 || quads == kAllQuads) {
@@ -371,7 +370,7 @@ class BatchShader {
           in.planes = t.VaryingPlanes();
           for (int k = 0; k < t.varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], in.Varying(k));
         }
-        packed_.lanes |= LaneBits(in.active);
+        packed_.lanes |= LaneBitsOf(DF(), in.active);
         for (size_t q = 0; q < count; ++q) packed_.quad_offset[first + q] = static_cast<size_t>(s.offsets[taken + q]);
         packed_.quads = first + count;
         taken += count;
@@ -476,8 +475,6 @@ class BatchShader {
     if (marked_) MarkPixelsOf(packed_);
   }
 
-  static HWY_INLINE uint32_t LaneBits(MF mask) { return LaneBitsOf(DF(), mask); }
-
   // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
   static HWY_INLINE uint32_t QuadsOf(uint32_t lanes) {
     uint32_t quads = 0;
@@ -493,7 +490,10 @@ class BatchShader {
       Write(in, out, where);
       // Without groups only the packed batch is collected (whole batches are written as they come):
       // clearing its bits clears them all.
-      if (where.quads != 0 && marked_) MarkPixelsOf<false>(where), marked_ = false;
+      if (where.quads != 0 && marked_) {
+        MarkPixelsOf<false>(where);
+        marked_ = false;
+      }
     } else {
       FragmentBatch& b = batches_[count_];
       if (&in != &b.in) b.in = in;
