@@ -15,6 +15,8 @@ namespace knurl {
 struct SceneRenderer::ObjectDraw {
   SurfaceVertices vertices;
   std::vector<float> tangent_lit;  // LightingSpace::kTangentPerVertex: kTangentLitVaryingCount per vertex
+  std::vector<float> textured;     // `texture`: textured_count per vertex (WriteTexturedVaryings)
+  int textured_count = 0;
   std::unique_ptr<GeometrySource> geometry;  // displacement: diced again for every frame's view
   std::unique_ptr<IndexedMeshSource> mesh;   // the others: one source kept across frames
   SurfaceParams params;
@@ -123,8 +125,10 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     if (draw->technique == Technique::kReliefExact) {
       draw->params.height_bounds = MaxMip(*object.material.height, draw->params);
     }
-    if (draw->technique == Technique::kTexture && scene.linear_output) {
-      draw->params.light.diffuse_only_no_ambient = true;  // bench-spec T
+    if (draw->technique == Technique::kTexture) {
+      if (scene.linear_output) draw->params.light.diffuse_only_no_ambient = true;  // bench-spec T
+      draw->textured_count = WriteTexturedVaryings(draw->vertices, TexturedReadsPosition(scene.light, settings.shadows),
+                                                   draw->textured);
     }
     draw->command.shade = draw->technique == Technique::kDisplacement
                               ? DisplacementShader(object.displacement.normals)
@@ -209,6 +213,10 @@ std::unique_ptr<IndexedMeshSource> SceneRenderer::MakeMeshSource(size_t i, const
   const SceneObject& object = scene_.objects[i];
   if (draw.params.lighting_space == LightingSpace::kTangentPerVertex) {
     return std::make_unique<IndexedMeshSource>(draw.vertices.positions, draw.tangent_lit, kTangentLitVaryingCount,
+                                               object.mesh->indices, view_projection);
+  }
+  if (draw.technique == Technique::kTexture) {
+    return std::make_unique<IndexedMeshSource>(draw.vertices.positions, draw.textured, draw.textured_count,
                                                object.mesh->indices, view_projection);
   }
   return std::make_unique<IndexedMeshSource>(draw.vertices.positions, draw.vertices.varyings, kSurfaceVaryingCount,

@@ -43,7 +43,7 @@ struct SurfaceFunctor {
   // For visibility_raster-inl.h: the uv is the only varying differentiated, except by the world-space
   // cube map's LOD (the direction's derivatives); normal and displacement neither discard nor
   // write depth.
-  static constexpr int kDerivativeVarying = kVaryingUv;
+  static constexpr int kDerivativeVarying = kTechnique == Technique::kTexture ? kTexturedUv : kVaryingUv;
   static_assert(!kPixelsAlone || kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement);
   bool ShadesPixelsAlone() const {
     return (kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement) && !kDepthOut && !p.normal_cube;
@@ -72,7 +72,7 @@ struct SurfaceFunctor {
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
-      const UvFootprint uv = UvWithDerivatives<kPixelsAlone>(in, p.albedo);
+      const UvFootprint uv = UvWithDerivatives<kPixelsAlone, kTexturedUv>(in, p.albedo);
       ShadeTextured(in, uv, Albedo(uv.u, uv.v, uv), out);
       return;
     } else {
@@ -98,16 +98,17 @@ struct SurfaceFunctor {
     }
   }
 
-  // `texture`: the albedo times the geometric normal's diffuse term.
+  // `texture`: the albedo times the geometric normal's diffuse term, from the varyings of the
+  // textured layout (surface_params.h).
   HWY_INLINE void ShadeTextured(const Fragments& in, const UvFootprint& uv, const Rgba& albedo, FragmentOutput& out) const {
     const DF df;
     // The position only where the light or the shadow map reads it (not bench-spec T's directional
-    // light): GCC interpolated its three varyings unconditionally, 3 % of T's instructions.
-    const bool needs_position = p.light.type != LightType::kDirectional || p.shadow_map.depth;
-    const Vec3 position = needs_position ? VaryingVec3(in, kVaryingPosition) : Splat(glm::vec3(0.0f));
+    // light, whose draws do not carry it).
+    const bool reads_position = TexturedReadsPosition(p.light, p.shadow_map.depth != nullptr);
+    const Vec3 position = reads_position ? VaryingVec3(in, kTexturedPosition) : Splat(glm::vec3(0.0f));
     const LightSample light_sample = SampleLight(p.light, position);
     const Vec3& light = light_sample.l;
-    const Vec3 n = Normalize(VaryingVec3(in, kVaryingNormal));
+    const Vec3 n = Normalize(VaryingVec3(in, kTexturedNormal));
     VF n_dot_l = hn::Mul(hn::Max(Dot(n, light), hn::Zero(df)), light_sample.falloff);
     if (p.shadow_map.depth) n_dot_l = hn::Mul(n_dot_l, ShadowMapVisibility(p.shadow_map, position, Dot(n, light)));
     const VF lit = p.light.diffuse_only_no_ambient ? n_dot_l : hn::Add(n_dot_l, hn::Set(df, p.light.ambient));
@@ -142,7 +143,7 @@ struct SurfaceFunctor {
     if constexpr (kTechnique == Technique::kTexture) {
       UvFootprint uv[kGroupBatches];
       Rgba albedo[kGroupBatches];
-      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone>(batches[i].in, p.albedo);
+      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone, kTexturedUv>(batches[i].in, p.albedo);
       for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
       for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i].in, uv[i], albedo[i], batches[i].out);
     } else if constexpr (kTechnique == Technique::kRelief) {

@@ -54,4 +54,18 @@ void WriteTangentLighting(const SurfaceVertices& vertices, const Lighting& light
   }
 }
 
+int WriteTexturedVaryings(const SurfaceVertices& vertices, bool with_position, std::vector<float>& out) {
+  const int count = with_position ? kTexturedVaryingCount : kTexturedPosition;
+  const size_t n = vertices.positions.size();
+  out.resize(n * static_cast<size_t>(count));
+  for (size_t i = 0; i < n; ++i) {
+    const float* src = vertices.varyings.data() + i * kSurfaceVaryingCount;
+    float* dst = out.data() + i * static_cast<size_t>(count);
+    std::copy(src + kVaryingNormal, src + kVaryingNormal + 3, dst + kTexturedNormal);
+    std::copy(src + kVaryingUv, src + kVaryingUv + 2, dst + kTexturedUv);
+    if (with_position) std::copy(src + kVaryingPosition, src + kVaryingPosition + 3, dst + kTexturedPosition);
+  }
+  return count;
+}
+
 }  // namespace knurl

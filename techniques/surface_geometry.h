@@ -29,4 +29,8 @@ SurfaceVertices BuildSurfaceVertices(const Mesh& mesh, const glm::mat4& model);
 void WriteTangentLighting(const SurfaceVertices& vertices, const Lighting& light, const glm::vec3& eye,
                           std::vector<float>& out);
 
+// The layout of `texture`'s draws (TexturedVarying): each vertex's normal and uv, then its position
+// if `with_position`; returns the floats per vertex (5 or 8).
+int WriteTexturedVaryings(const SurfaceVertices& vertices, bool with_position, std::vector<float>& out);
+
 }  // namespace knurl

@@ -24,6 +24,16 @@ enum SurfaceVarying : int {
   kTangentLitVaryingCount = 18,
 };
 
+// What `texture` reads, in the layout of its own draws (WriteTexturedVaryings): the normal and uv,
+// then the position, only where the light or a shadow map needs it. Its draws interpolate these 5
+// or 8 instead of the 12 above, as a GL linker drops the varyings a fragment shader does not read.
+enum TexturedVarying : int {
+  kTexturedNormal = 0,    // world normal, 3
+  kTexturedUv = 3,        // texture coordinate, 2
+  kTexturedPosition = 5,  // world position, 3
+  kTexturedVaryingCount = 8,
+};
+
 enum class NormalSpace { kTangent, kObject, kWorld };
 enum class HeightConvention { kHeight, kDepth };  // bright = high (mybrick) or bright = deep (LearnOpenGL)
 enum class ShadowMode { kNone, kHard, kSoft };
@@ -56,6 +66,11 @@ struct Lighting {
   float shininess = 32.0f;  // must be a power of two up to 256 for the fast path
   bool diffuse_only_no_ambient = false;  // bench T: albedo * max(Ng.L, 0)
 };
+
+// Whether `texture` under `light` reads the position (a shadow map too: `shadows`).
+inline bool TexturedReadsPosition(const Lighting& light, bool shadows) {
+  return light.type != LightType::kDirectional || shadows;
+}
 
 struct SurfaceParams {
   TextureView albedo;

@@ -174,12 +174,13 @@ struct UvFootprint {
   VF lod;
 };
 // kGivenDerivatives: the batch's lanes are unrelated pixels, whose uv derivatives the rasterizer
-// gives (Fragments::quad_derivatives, visibility_raster-inl.h).
-template <bool kGivenDerivatives = false>
+// gives (Fragments::quad_derivatives, visibility_raster-inl.h). kUv: where the draw's layout has
+// the uv (surface_params.h).
+template <bool kGivenDerivatives = false, int kUv = kVaryingUv>
 HWY_INLINE UvFootprint UvWithDerivatives(const Fragments& in, const TextureView& sized_like) {
   UvFootprint f;
-  f.u = in.Varying(kVaryingUv);
-  f.v = in.Varying(kVaryingUv + 1);
+  f.u = in.Varying(kUv);
+  f.v = in.Varying(kUv + 1);
   if constexpr (kGivenDerivatives) {
     const VF* d = in.quad_derivatives;
     f.dudx = d[0], f.dvdx = d[1], f.dudy = d[2], f.dvdy = d[3];
