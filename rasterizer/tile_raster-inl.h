@@ -16,7 +16,7 @@
 // written back per quad. A functor may also shade several batches at once (relief-exact
 // interleaves the traversals of two): it declares
 //     static constexpr size_t kGroupBatches = G;
-//     void ShadeGroup(FragmentBatch* batches, size_t count) const;  // count <= G
+//     void ShadeGroup(FragmentBatch* const* batches, size_t count) const;  // count <= G
 // and the tile raster collects up to G batches (full or packed), shades them, then writes them.
 // What is collected takes a new batch only if they share no pixel (batches of one triangle never
 // do; a bit per pixel of the tile records the collected ones); otherwise it is shaded and written
@@ -267,7 +267,9 @@ HWY_INLINE VF ClipWAt(const TriangleSetup& t, VF rel_x, VF rel_y) {
 template <class Functor>
 class BatchShader {
  public:
-  BatchShader(const Functor& functor, const TileShadeJob& job) : functor_(functor), job_(job) {}
+  BatchShader(const Functor& functor, const TileShadeJob& job) : functor_(functor), job_(job) {
+    for (size_t i = 0; i < kSlots; ++i) order_[i] = &slots_[i];
+  }
 
   // Called before the batch at `pixel_offset` with coverage `cover` reads the depth buffer: what
   // is collected must be written first if it holds one of its pixels. Such pixels come from
@@ -283,14 +285,14 @@ class BatchShader {
     if (marked_ && (CollectedFrom(s.first_pixel) & s.pixel_bits) != 0) WriteCollected();
   }
 
-  // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group, the
-  // group's next place itself, so a batch that joins the group is not copied there (perf put a
-  // seventh of bench-wall T's tile raster on the copy). A packed batch may have left its varyings
-  // there, so they are reset; and packing a part-covered batch may shade a packed batch into that
-  // place, so such a batch is packed from a copy (Submit).
+  // Where the next batch's fragments are built, after BeforeDepthTest: the group's next place
+  // itself, so a batch that joins the group is not copied there (perf put a seventh of bench-wall
+  // T's tile raster on the copy). A packed batch may have left its varyings there, so they are
+  // reset; and packing a part-covered batch may move a packed batch into that place, so such a
+  // batch is packed from a copy (Submit).
   HWY_INLINE Fragments& NextFragments() {
     if constexpr (kGroup > 1) {
-      Fragments& in = batches_[count_].in;
+      Fragments& in = order_[count_]->batch.in;
       in.varyings = nullptr, in.quad_derivatives = nullptr;
       return in;
     } else {
@@ -305,13 +307,18 @@ class BatchShader {
     // A full batch needs no packing (batches of a triangle commute), nor does a one-quad batch.
     const uint32_t quads = lanes == kAllLanes ? kAllQuads : QuadsOf(lanes);
     if (kQuads == 1 || quads == kAllQuads) {
-      Pending whole;
-      whole.old_depth = old_depth;
-      whole.lanes = lanes;
-      whole.quads = 0;
-      whole.quad_offset[0] = pixel_offset;
-      Shade(in, whole);
-    } else if (kGroup > 1 && &in == &batches_[count_].in) {
+      if constexpr (kGroup == 1) {
+        ShadeAlone(in, Pending{.old_depth = old_depth, .lanes = lanes, .quads = 0, .quad_offset = {pixel_offset}});
+      } else {
+        // Field by field: a whole Pending built apart and copied in was read back across its
+        // stores (a failed store forwarding, a third of bench-wall T's tile raster).
+        Slot& next = *order_[count_];
+        Pending& where = next.where;
+        where.old_depth = old_depth, where.lanes = lanes, where.quads = 0, where.quad_offset[0] = pixel_offset;
+        if (&in != &next.batch.in) next.batch.in = in;
+        JoinGroup();
+      }
+    } else if (kGroup > 1 && &in == &order_[count_]->batch.in) {
       next_in_ = in;
       Pack(next_in_, old_depth, pixel_offset, lanes, quads, varying_count);
     } else {
@@ -336,12 +343,15 @@ class BatchShader {
       const VF to_centre_y = hn::Set(df, static_cast<float>(job_.tile_y0) + 0.5f);
       const bool early_depth = job_.state.depth_test && !Functor::kWritesDepth;
       for (size_t taken = 0; taken < s.count;) {
-        const size_t first = packed_.quads;
+        Slot& packed = PackedSlot();
+        Fragments& packed_in = packed.batch.in;
+        Pending& where = packed.where;
+        const size_t first = where.quads;
         const size_t count = std::min(kQuads - first, s.count - taken);
         if (first == 0) {  // a new batch, on the triangle's planes
-          packed_in_.planes = t.VaryingPlanes(), packed_in_.varyings = nullptr, packed_in_.quad_derivatives = nullptr;
-          packed_in_.active = hn::FirstN(df, 0);
-          packed_.lanes = 0;
+          packed_in.planes = t.VaryingPlanes(), packed_in.varyings = nullptr, packed_in.quad_derivatives = nullptr;
+          packed_in.active = hn::FirstN(df, 0);
+          where.lanes = 0;
         }
         // Lanes of quads first .. first + count - 1 take strip quads taken .. taken + count - 1.
         const MF into = hn::RebindMask(df, hn::AndNot(hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(first))),
@@ -361,20 +371,20 @@ class BatchShader {
         in.active = early_depth ? hn::And(cover, hn::Lt(in.depth, old_depth)) : cover;
         in.w = ClipWAt(t, in.rel_x, in.rel_y);
         const auto take = [&](VF packed, VF source_lanes) { return hn::IfThenElse(into, source_lanes, packed); };
-        packed_in_.x = take(packed_in_.x, hn::Add(x, to_centre_x)), packed_in_.y = take(packed_in_.y, hn::Add(y, to_centre_y));
-        packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
-        packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
-        packed_.old_depth = take(packed_.old_depth, old_depth);
-        packed_in_.active = hn::Or(packed_in_.active, in.active);
-        if (packed_in_.varyings) {  // the batch holds an earlier triangle's quads
+        packed_in.x = take(packed_in.x, hn::Add(x, to_centre_x)), packed_in.y = take(packed_in.y, hn::Add(y, to_centre_y));
+        packed_in.depth = take(packed_in.depth, in.depth), packed_in.w = take(packed_in.w, in.w);
+        packed_in.rel_x = take(packed_in.rel_x, in.rel_x), packed_in.rel_y = take(packed_in.rel_y, in.rel_y);
+        where.old_depth = take(where.old_depth, old_depth);
+        packed_in.active = hn::Or(packed_in.active, in.active);
+        if (packed_in.varyings) {  // the batch holds an earlier triangle's quads
           in.planes = t.VaryingPlanes();
-          for (int k = 0; k < t.varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], in.Varying(k));
+          for (int k = 0; k < t.varying_count; ++k) packed.varyings[k] = take(packed.varyings[k], in.Varying(k));
         }
-        packed_.lanes |= LaneBitsOf(DF(), in.active);
-        for (size_t q = 0; q < count; ++q) packed_.quad_offset[first + q] = static_cast<size_t>(s.offsets[taken + q]);
-        packed_.quads = first + count;
+        where.lanes |= LaneBitsOf(DF(), in.active);
+        for (size_t q = 0; q < count; ++q) where.quad_offset[first + q] = static_cast<size_t>(s.offsets[taken + q]);
+        where.quads = first + count;
         taken += count;
-        if (packed_.quads == kQuads) ShadePacked();
+        if (where.quads == kQuads) ShadePacked();
       }
     }
   }
@@ -403,11 +413,11 @@ class BatchShader {
   // spends on the idle quads (README, tile raster, measures both).
   HWY_INLINE void EndTriangle(const TriangleSetup& t) {
     MarkCollected();
-    if (packed_.quads == 0 || packed_in_.varyings) return;
-    const int varying_count = t.varying_count;
-    for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = packed_in_.Varying(k);
-    packed_in_.planes = nullptr, packed_in_.varyings = packed_varyings_;
-    packed_varying_count_ = varying_count;  // one draw: every triangle has the same count
+    Slot& packed = PackedSlot();
+    Fragments& in = packed.batch.in;
+    if (packed.where.quads == 0 || in.varyings) return;
+    for (int k = 0; k < t.varying_count; ++k) packed.varyings[k] = in.Varying(k);
+    in.planes = nullptr, in.varyings = packed.varyings;
   }
 
   // Shades and writes what was collected; called at the end of the tile.
@@ -427,8 +437,17 @@ class BatchShader {
   struct Pending {
     VF old_depth;
     uint32_t lanes;  // bit i: lane i active
-    size_t quads;
-    size_t quad_offset[kQuads];
+    size_t quads = 0;
+    size_t quad_offset[kQuads] = {};  // in the tile even beyond `quads` (MarkPixelsOf)
+  };
+
+  // A batch's place: its fragments and the functor's output, where it is written, and the
+  // varyings of a packed batch holding several triangles' quads. Places change roles (order_)
+  // instead of batches being copied between them.
+  struct Slot {
+    FragmentBatch batch;
+    Pending where;
+    VF varyings[kMaxVaryings];
   };
 
   // Flush for the depth tests' rare shared pixel, out of line: inlined at both tests, the shading
@@ -459,20 +478,21 @@ class BatchShader {
   // At the end of a triangle, the pixels of what stays collected, for the next triangles' tests
   // (one triangle's batches never share a pixel, so its own need no bits while it is rasterized).
   HWY_INLINE void MarkCollected() {
-    for (size_t i = 0; i < count_; ++i) MarkPixelsOf(pending_[i]);
-    if (packed_.quads != 0) MarkPixelsOf(packed_);
-    marked_ = marked_ || count_ != 0 || packed_.quads != 0;
+    const Pending& packed = PackedSlot().where;
+    for (size_t i = 0; i < count_; ++i) MarkPixelsOf(order_[i]->where);
+    if (packed.quads != 0) MarkPixelsOf(packed);
+    marked_ = marked_ || count_ != 0 || packed.quads != 0;
   }
   // Once the group is written, only the packed batch's quads stay collected: the bits start again
-  // from those, not cleared batch by batch. (Called while the packed batch itself is written, it
-  // marks that one's pixels needlessly.)
+  // from those, not cleared batch by batch.
   HWY_INLINE void AfterGroupWrite() {
     if (!marked_) return;
     // Vector stores: the fill compiled to `rep stos`, whose start-up cost came with every group.
     const hn::ScalableTag<uint64_t> d64;
     for (size_t i = 0; i + hn::Lanes(d64) <= kPixelsPerTile / 64; i += hn::Lanes(d64)) hn::Store(hn::Zero(d64), d64, collected_pixels_ + i);
-    marked_ = packed_.quads != 0;
-    if (marked_) MarkPixelsOf(packed_);
+    const Pending& packed = PackedSlot().where;
+    marked_ = packed.quads != 0;
+    if (marked_) MarkPixelsOf(packed);
   }
 
   // Bit q: some lane of quad q (lanes 4q .. 4q + 3) is active.
@@ -482,36 +502,34 @@ class BatchShader {
     return quads;
   }
 
-  HWY_INLINE void Shade(const Fragments& in, const Pending& where) {
-    if constexpr (kGroup == 1) {
-      FragmentOutput out;
-      out.keep = in.active;
-      functor_(in, out);
-      Write(in, out, where);
-      // Without groups only the packed batch is collected (whole batches are written as they come):
-      // clearing its bits clears them all.
-      if (where.quads != 0 && marked_) {
-        MarkPixelsOf<false>(where);
-        marked_ = false;
-      }
-    } else {
-      FragmentBatch& b = batches_[count_];
-      if (&in != &b.in) b.in = in;
-      if (in.varyings) {  // a packed batch: the next one is packed into packed_varyings_
-        std::copy(in.varyings, in.varyings + packed_varying_count_, group_varyings_[count_]);
-        b.in.varyings = group_varyings_[count_];
-      }
-      b.out.keep = in.active;
-      pending_[count_] = where;
-      if (++count_ == kGroup) ShadeGroup();
+  // Without groups: shades and writes at once.
+  HWY_INLINE void ShadeAlone(const Fragments& in, const Pending& where) {
+    FragmentOutput out;
+    out.keep = in.active;
+    functor_(in, out);
+    Write(in, out, where);
+    // Without groups only the packed batch is collected (whole batches are written as they come):
+    // clearing its bits clears them all.
+    if (where.quads != 0 && marked_) {
+      MarkPixelsOf<false>(where);
+      marked_ = false;
     }
+  }
+
+  // The batch in the group's next place (order_[count_]) joins the group.
+  HWY_INLINE void JoinGroup() {
+    FragmentBatch& b = order_[count_]->batch;
+    b.out.keep = b.in.active;
+    if (++count_ == kGroup) ShadeGroup();
   }
 
   HWY_INLINE void ShadeGroup() {
     if constexpr (kGroup > 1) {
       if (count_ == 0) return;
-      functor_.ShadeGroup(batches_, count_);
-      for (size_t i = 0; i < count_; ++i) Write(batches_[i].in, batches_[i].out, pending_[i]);
+      FragmentBatch* group[kGroup];
+      for (size_t i = 0; i < count_; ++i) group[i] = &order_[i]->batch;
+      functor_.ShadeGroup(group, count_);
+      for (size_t i = 0; i < count_; ++i) Write(order_[i]->batch.in, order_[i]->batch.out, order_[i]->where);
       count_ = 0;
       AfterGroupWrite();
     }
@@ -540,8 +558,11 @@ class BatchShader {
     VF source_varyings[kMaxVaryings];
     bool source_interpolated = false;
     while (quads != 0) {
-      const size_t first = packed_.quads;
-      if (first == 0) packed_in_ = in, packed_.old_depth = old_depth, packed_.lanes = 0;  // the triangle's planes
+      Slot& packed = PackedSlot();
+      Fragments& packed_in = packed.batch.in;
+      Pending& where = packed.where;
+      const size_t first = where.quads;
+      if (first == 0) packed_in = in, where.old_depth = old_depth, where.lanes = 0;  // the triangle's planes
       // Lanes of destination quads first .. j - 1 take their source quads' lanes; the others keep
       // their own.
       VI source_lane = lane;
@@ -552,47 +573,63 @@ class BatchShader {
         const auto slot = hn::Eq(lane_quad, hn::Set(di, static_cast<int32_t>(j)));
         source_lane = hn::IfThenElse(slot, hn::Add(lane, hn::Set(di, static_cast<int32_t>(4 * q) - static_cast<int32_t>(4 * j))),
                                      source_lane);
-        packed_.lanes |= ((lanes >> (4 * q)) & 0xFu) << (4 * j);
-        packed_.quad_offset[j] = pixel_offset + 4 * q;
+        where.lanes |= ((lanes >> (4 * q)) & 0xFu) << (4 * j);
+        where.quad_offset[j] = pixel_offset + 4 * q;
       }
       const auto move = hn::IndicesFromVec(df, source_lane);
       const MF into = hn::RebindMask(df, hn::AndNot(hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(first))),
                                                     hn::Lt(lane_quad, hn::Set(di, static_cast<int32_t>(j)))));
       const auto take = [&](VF packed, VF source) { return hn::IfThenElse(into, hn::TableLookupLanes(source, move), packed); };
-      packed_in_.x = take(packed_in_.x, in.x), packed_in_.y = take(packed_in_.y, in.y);
-      packed_in_.depth = take(packed_in_.depth, in.depth), packed_in_.w = take(packed_in_.w, in.w);
-      packed_in_.rel_x = take(packed_in_.rel_x, in.rel_x), packed_in_.rel_y = take(packed_in_.rel_y, in.rel_y);
-      packed_.old_depth = take(packed_.old_depth, old_depth);
-      packed_in_.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_in_.active), hn::VecFromMask(df, in.active)));
-      if (first == 0) packed_in_.active = hn::And(packed_in_.active, into);  // quads not filled yet stay off
-      if (packed_in_.varyings) {  // the batch holds an earlier triangle's quads
+      packed_in.x = take(packed_in.x, in.x), packed_in.y = take(packed_in.y, in.y);
+      packed_in.depth = take(packed_in.depth, in.depth), packed_in.w = take(packed_in.w, in.w);
+      packed_in.rel_x = take(packed_in.rel_x, in.rel_x), packed_in.rel_y = take(packed_in.rel_y, in.rel_y);
+      where.old_depth = take(where.old_depth, old_depth);
+      packed_in.active = hn::MaskFromVec(take(hn::VecFromMask(df, packed_in.active), hn::VecFromMask(df, in.active)));
+      if (first == 0) packed_in.active = hn::And(packed_in.active, into);  // quads not filled yet stay off
+      if (packed_in.varyings) {  // the batch holds an earlier triangle's quads
         if (!source_interpolated) {
           for (int k = 0; k < varying_count; ++k) source_varyings[k] = in.Varying(k);
           source_interpolated = true;
         }
-        for (int k = 0; k < varying_count; ++k) packed_varyings_[k] = take(packed_varyings_[k], source_varyings[k]);
+        for (int k = 0; k < varying_count; ++k) packed.varyings[k] = take(packed.varyings[k], source_varyings[k]);
       }
-      packed_.quads = j;
+      where.quads = j;
       if (j == kQuads) ShadePacked();
     }
   }
 
+  // The packed batch is shaded; without groups at once, with them its place joins the group and the
+  // group's next place becomes the packed one.
   HWY_INLINE void ShadePacked() {
-    if (kQuads == 1 || packed_.quads == 0) return;
-    Shade(packed_in_, packed_);
-    packed_.quads = 0;
+    Slot& packed = PackedSlot();
+    if (kQuads == 1 || packed.where.quads == 0) return;
+    if constexpr (kGroup == 1) {
+      ShadeAlone(packed.batch.in, packed.where);
+      packed.where.quads = 0;
+    } else {
+      std::swap(order_[count_], order_[kGroup]);
+      order_[kGroup]->where.quads = 0;
+      JoinGroup();
+    }
   }
 
   const Functor& functor_;
   const TileShadeJob& job_;
-  Fragments packed_in_;
   Fragments next_in_;  // see NextFragments
-  VF packed_varyings_[kMaxVaryings];
-  int packed_varying_count_ = 0;
-  Pending packed_{.quads = 0};
-  FragmentBatch batches_[kGroup];
-  VF group_varyings_[kGroup > 1 ? kGroup : 1][kMaxVaryings];  // of the packed batches in the group
-  Pending pending_[kGroup];
+  // With groups, the group's places and the packed batch's; without, the packed batch's alone (whole
+  // batches are built in next_in_ and shaded at once).
+  static constexpr size_t kSlots = kGroup > 1 ? kGroup + 1 : 1;
+  Slot slots_[kSlots];
+  HWY_INLINE Slot& PackedSlot() {
+    if constexpr (kGroup == 1) {
+      return slots_[0];
+    } else {
+      return *order_[kGroup];
+    }
+  }
+  // order_[0 .. count_ - 1]: the group's batches; order_[count_]: where the next batch is built;
+  // order_[kGroup]: the packed batch being filled.
+  Slot* order_[kSlots];
   size_t count_ = 0;
   // Bit i of word w: pixel 64 w + i (tile buffer order) may belong to an active lane of the packed
   // batch or of the group, not written yet. Every such pixel that earlier triangles left collected

@@ -135,17 +135,17 @@ struct SurfaceFunctor {
                                           : kTechnique == Technique::kRelief  ? kReliefGroup
                                                                                : 1;
 
-  void ShadeGroup(FragmentBatch* batches, size_t count) const {
+  void ShadeGroup(FragmentBatch* const* batches, size_t count) const {
     if (count == 1) {
-      (*this)(batches[0].in, batches[0].out);
+      (*this)(batches[0]->in, batches[0]->out);
       return;
     }
     if constexpr (kTechnique == Technique::kTexture) {
       UvFootprint uv[kGroupBatches];
       Rgba albedo[kGroupBatches];
-      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone, kTexturedUv>(batches[i].in, p.albedo);
+      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone, kTexturedUv>(batches[i]->in, p.albedo);
       for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
-      for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i].in, uv[i], albedo[i], batches[i].out);
+      for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i]->in, uv[i], albedo[i], batches[i]->out);
     } else if constexpr (kTechnique == Technique::kRelief) {
       ShadeReliefGroup(batches, count);
     } else {
@@ -153,15 +153,15 @@ struct SurfaceFunctor {
     }
   }
 
-  void ShadeExactGroup(FragmentBatch* batches, size_t count) const {
+  void ShadeExactGroup(FragmentBatch* const* batches, size_t count) const {
     const ExactSearchSettings exact = ExactSettings();
     Setting settings[kExactGroup];
     ExactViewRay rays[kExactGroup];
     MF active[kExactGroup];
     for (size_t i = 0; i < count; ++i) {
-      const Setting& s = settings[i] = Look(batches[i].in);
+      const Setting& s = settings[i] = Look(batches[i]->in);
       rays[i] = MakeExactViewRay(p.height_bounds, s.uv.u, s.uv.v, s.view_t.x, s.view_t.y, s.view_t.z, exact);
-      active[i] = batches[i].in.active;
+      active[i] = batches[i]->in.active;
     }
     // A group short of batches fills its last places with idle copies of its first: no lane is
     // active there, so they never fetch.
@@ -169,8 +169,8 @@ struct SurfaceFunctor {
     ExactHit hits[kExactGroup];
     ExactViewHits(p.height_bounds, rays, active, exact, hits);
     for (size_t i = 0; i < count; ++i) {
-      const Fragments& in = batches[i].in;
-      Shade(in, settings[i], FoundExact(in, settings[i], hits[i]), batches[i].out);
+      const Fragments& in = batches[i]->in;
+      Shade(in, settings[i], FoundExact(in, settings[i], hits[i]), batches[i]->out);
     }
   }
 
@@ -211,34 +211,34 @@ struct SurfaceFunctor {
 
   // A group of kReliefGroup relief batches (a shorter one goes batch by batch): searched one after
   // the other, then refined in turn.
-  void ShadeReliefGroup(FragmentBatch* batches, size_t count) const {
+  void ShadeReliefGroup(FragmentBatch* const* batches, size_t count) const {
     Setting settings[kReliefGroup];
     MipPair pairs[kReliefGroup];
     Found found[kReliefGroup];
     for (size_t i = 0; i < count; ++i) {
-      const Setting& s = settings[i] = Look(batches[i].in);
+      const Setting& s = settings[i] = Look(batches[i]->in);
       pairs[i] = SelectMips(p.height, LodOf(p.height, s.uv));
       found[i] = Unmoved(s);
     }
     const auto in_turn = std::make_index_sequence<kReliefGroup>();
     if (count < kReliefGroup) {
-      for (size_t i = 0; i < count; ++i) Search(batches[i].in, settings[i], pairs[i], found[i]);
+      for (size_t i = 0; i < count; ++i) Search(batches[i]->in, settings[i], pairs[i], found[i]);
     } else if (p.height.power_of_two_repeat) {
       SearchInTurn<true>(in_turn, pairs, batches, settings, found);
     } else {
       SearchInTurn<false>(in_turn, pairs, batches, settings, found);
     }
-    for (size_t i = 0; i < count; ++i) Shade(batches[i].in, settings[i], found[i], batches[i].out);
+    for (size_t i = 0; i < count; ++i) Shade(batches[i]->in, settings[i], found[i], batches[i]->out);
   }
   template <bool kPowerOfTwoRepeat, size_t... kBatch>
   HWY_INLINE void SearchInTurn(std::index_sequence<kBatch...>, const MipPair (&pairs)[kReliefGroup],
-                               FragmentBatch* batches, const Setting* settings, Found* found) const {
+                               FragmentBatch* const* batches, const Setting* settings, Found* found) const {
     const DepthSampler<kPowerOfTwoRepeat> depth_at[kReliefGroup] = {
         DepthSampler<kPowerOfTwoRepeat>(p, HeightMipsOf(p.height, pairs[kBatch]))...};
     SearchState searches[kReliefGroup];
-    for (size_t i = 0; i < kReliefGroup; ++i) searches[i] = Linear(depth_at[i], batches[i].in, settings[i], found[i]);
+    for (size_t i = 0; i < kReliefGroup; ++i) searches[i] = Linear(depth_at[i], batches[i]->in, settings[i], found[i]);
     ReliefRefineInTurn(depth_at, searches, p.refine_steps);
-    for (size_t i = 0; i < kReliefGroup; ++i) TakeHit(depth_at[i], batches[i].in, settings[i], searches[i], found[i]);
+    for (size_t i = 0; i < kReliefGroup; ++i) TakeHit(depth_at[i], batches[i]->in, settings[i], searches[i], found[i]);
   }
 
   // steep, relief and POM from the pixel's coordinate on the height map's levels `pair`.

@@ -76,8 +76,8 @@ struct Varyings {
 struct GroupedVaryings : Varyings {
   static constexpr size_t kGroupBatches = 3;
   explicit GroupedVaryings(const void* p) : Varyings(p) {}
-  void ShadeGroup(FragmentBatch* batches, size_t count) const {
-    for (size_t i = 0; i < count; ++i) (*this)(batches[i].in, batches[i].out);
+  void ShadeGroup(FragmentBatch* const* batches, size_t count) const {
+    for (size_t i = 0; i < count; ++i) (*this)(batches[i]->in, batches[i]->out);
   }
 };
 
