@@ -285,11 +285,11 @@ class BatchShader {
     if (marked_ && (CollectedFrom(s.first_pixel) & s.pixel_bits) != 0) WriteCollected();
   }
 
-  // Where the next batch's fragments are built, after BeforeDepthTest: the group's next place
-  // itself, so a batch that joins the group is not copied there (perf put a seventh of bench-wall
-  // T's tile raster on the copy). A packed batch may have left its varyings there, so they are
-  // reset; and packing a part-covered batch may move a packed batch into that place, so such a
-  // batch is packed from a copy (Submit).
+  // Where the next batch's fragments are built, after BeforeDepthTest: for functors that group, the
+  // group's next place itself, so a batch that joins the group is not copied there (perf put a
+  // seventh of bench-wall T's tile raster on the copy). A packed batch may have left its varyings
+  // there, so they are reset; and packing a part-covered batch may move a packed batch into that
+  // place, so such a batch is packed from a copy (Submit).
   HWY_INLINE Fragments& NextFragments() {
     if constexpr (kGroup > 1) {
       Fragments& in = order_[count_]->batch.in;
