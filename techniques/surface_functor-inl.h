@@ -43,7 +43,7 @@ struct SurfaceFunctor {
   // For visibility_raster-inl.h: the uv is the only varying differentiated, except by the world-space
   // cube map's LOD (the direction's derivatives); normal and displacement neither discard nor
   // write depth.
-  static constexpr int kDerivativeVarying = kTechnique == Technique::kTexture ? kTexturedUv : kVaryingUv;
+  static constexpr int kDerivativeVarying = kTechnique == Technique::kTexture ? int{kTexturedUv} : int{kVaryingUv};
   static_assert(!kPixelsAlone || kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement);
   bool ShadesPixelsAlone() const {
     return (kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement) && !kDepthOut && !p.normal_cube;
