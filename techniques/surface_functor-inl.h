@@ -43,7 +43,9 @@ struct SurfaceFunctor {
   // For visibility_raster-inl.h: the uv is the only varying differentiated, except by the world-space
   // cube map's LOD (the direction's derivatives); normal and displacement neither discard nor
   // write depth.
-  static constexpr int kDerivativeVarying = kTechnique == Technique::kTexture ? int{kTexturedUv} : int{kVaryingUv};
+  // Where the draw's layout has the uv: `texture`'s own layout (surface_params.h) or the surface's.
+  static constexpr int kUvVarying = kTechnique == Technique::kTexture ? int{kTexturedUv} : int{kVaryingUv};
+  static constexpr int kDerivativeVarying = kUvVarying;
   static_assert(!kPixelsAlone || kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement);
   bool ShadesPixelsAlone() const {
     return (kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement) && !kDepthOut && !p.normal_cube;
@@ -72,7 +74,7 @@ struct SurfaceFunctor {
   void operator()(const Fragments& in, FragmentOutput& out) const {
     const DF df;
     if constexpr (kTechnique == Technique::kTexture) {
-      const UvFootprint uv = UvWithDerivatives<kPixelsAlone, kTexturedUv>(in, p.albedo);
+      const UvFootprint uv = UvWithDerivatives<kPixelsAlone, kUvVarying>(in, p.albedo);
       ShadeTextured(in, uv, Albedo(uv.u, uv.v, uv), out);
       return;
     } else {
@@ -143,7 +145,7 @@ struct SurfaceFunctor {
     if constexpr (kTechnique == Technique::kTexture) {
       UvFootprint uv[kGroupBatches];
       Rgba albedo[kGroupBatches];
-      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone, kTexturedUv>(batches[i]->in, p.albedo);
+      for (size_t i = 0; i < count; ++i) uv[i] = UvWithDerivatives<kPixelsAlone, kUvVarying>(batches[i]->in, p.albedo);
       for (size_t i = 0; i < count; ++i) albedo[i] = Albedo(uv[i].u, uv[i].v, uv[i]);
       for (size_t i = 0; i < count; ++i) ShadeTextured(batches[i]->in, uv[i], albedo[i], batches[i]->out);
     } else if constexpr (kTechnique == Technique::kRelief) {
@@ -185,7 +187,7 @@ struct SurfaceFunctor {
 
   HWY_INLINE Setting Look(const Fragments& in) const {
     Setting s;
-    s.uv = UvWithDerivatives<kPixelsAlone>(in, p.albedo);
+    s.uv = UvWithDerivatives<kPixelsAlone, kUvVarying>(in, p.albedo);
     s.position = VaryingVec3(in, kVaryingPosition);
     s.view = Normalize(Sub(Splat(p.eye), s.position));
     s.light_sample = SampleLight(p.light, s.position);
