@@ -40,11 +40,11 @@ struct SurfaceFunctor {
 
   explicit SurfaceFunctor(const void* params) : p(*static_cast<const SurfaceParams*>(params)) {}
 
+  // Where the draw's layout has the uv: `texture`'s own layout (surface_params.h) or the surface's.
+  static constexpr int kUvVarying = kTechnique == Technique::kTexture ? int{kTexturedUv} : int{kVaryingUv};
   // For visibility_raster-inl.h: the uv is the only varying differentiated, except by the world-space
   // cube map's LOD (the direction's derivatives); normal and displacement neither discard nor
   // write depth.
-  // Where the draw's layout has the uv: `texture`'s own layout (surface_params.h) or the surface's.
-  static constexpr int kUvVarying = kTechnique == Technique::kTexture ? int{kTexturedUv} : int{kVaryingUv};
   static constexpr int kDerivativeVarying = kUvVarying;
   static_assert(!kPixelsAlone || kTechnique == Technique::kNormal || kTechnique == Technique::kDisplacement);
   bool ShadesPixelsAlone() const {
