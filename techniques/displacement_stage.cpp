@@ -21,6 +21,7 @@ namespace {
 constexpr size_t kMicroTrianglesPerChunk = 16384;
 // Patches planned per TBB task: a plan costs well under a microsecond.
 constexpr size_t kPatchesPlannedPerTask = 512;
+constexpr size_t kVerticesProjectedPerTask = 4096;
 
 // Lexicographic order of positions: both triangles sharing an edge (even across a UV seam, where
 // the vertices are duplicated) walk it from the same end, so its points are computed identically.
@@ -172,6 +173,7 @@ void DisplacedSurfaceSource::Prepare() {
   planned_ = true;
   const size_t triangle_patches = triangles_.size() / 3;
   plans_.resize(PatchCount());
+  if (!settings_.uniform) ProjectCorners();
   // Plans are independent of each other: planned in parallel (serial, planning was 2 % of
   // bench-sphere D's frame at 2 threads, all of it on one thread), counted after.
   ParallelForRanges(tbb::blocked_range<size_t>(0, plans_.size(), kPatchesPlannedPerTask),
@@ -292,11 +294,24 @@ size_t DisplacedSurfaceSource::ChunkCount() const {
   return (PatchCount() + patches_per_chunk_ - 1) / patches_per_chunk_;
 }
 
+// Each vertex is a corner of about six patches, whose edge and inner levels read it nine times:
+// projected once per frame instead (the projections were 2 % of bench-sphere's adaptive frame).
+void DisplacedSurfaceSource::ProjectCorners() {
+  pixel_positions_.resize(vertices_.positions.size());
+  ParallelForRanges(tbb::blocked_range<size_t>(0, pixel_positions_.size(), kVerticesProjectedPerTask),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t i = range.begin(); i != range.end(); ++i) {
+                        const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[i], 1.0f);
+                        const glm::vec2 pixels = glm::vec2(clip) / clip.w * 0.5f * viewport_;
+                        const bool valid = clip.w > 1e-4f && std::isfinite(pixels.x) && std::isfinite(pixels.y);
+                        pixel_positions_[i] = valid ? pixels : glm::vec2(NAN);  // invalid: at or behind the eye plane
+                      }
+                    });
+}
+
 bool DisplacedSurfaceSource::PixelPosition(uint32_t index, glm::vec2& pixels) const {
-  const glm::vec4 clip = view_projection_ * glm::vec4(vertices_.positions[index], 1.0f);
-  if (!(clip.w > 1e-4f)) return false;  // at or behind the eye plane
-  pixels = glm::vec2(clip) / clip.w * 0.5f * viewport_;
-  return std::isfinite(pixels.x) && std::isfinite(pixels.y);
+  pixels = pixel_positions_[index];
+  return !std::isnan(pixels.x);
 }
 
 int DisplacedSurfaceSource::EdgeLevel(uint32_t a, uint32_t b) const {
@@ -456,12 +471,21 @@ class PatternCache {
     const auto level = [](int l) { return static_cast<uint64_t>(static_cast<uint16_t>(l)); };
     return uint64_t{quad} << 63 | level(outer[0]) | level(outer[1]) << 16 | level(outer[2]) << 32 | level(inner) << 48;
   }
+  // The map's lookup walked its nodes through cache misses (2 % of bench-sphere's adaptive frame),
+  // so a small direct-mapped table of recent keys answers first. Key 0 (levels 0) never occurs.
+  static constexpr int kRecentBits = 9;
+  struct Recent {
+    uint64_t key = 0;
+    const DicePattern* pattern = nullptr;
+  };
+  static size_t RecentSlot(uint64_t key) { return (key * 0x9E3779B97F4A7C15u) >> (64 - kRecentBits); }
   template <class Build>
   const DicePattern& Find(uint64_t key, Build&& build) {
-    if (last_ != nullptr && key == last_key_) return *last_;
+    Recent& recent = recent_[RecentSlot(key)];
+    if (recent.key == key) return *recent.pattern;
     auto found = patterns_.find(key);
     if (found == patterns_.end()) {
-      if (indices_ > kMaxIndices) patterns_.clear(), indices_ = 0;
+      if (indices_ > kMaxIndices) patterns_.clear(), recent_.fill({}), indices_ = 0;
       found = patterns_.try_emplace(key).first;
       DicePattern& pattern = found->second;
       build(pattern.tessellation);
@@ -472,13 +496,12 @@ class PatternCache {
       }
       indices_ += pattern.tessellation.triangles.size();
     }
-    last_key_ = key, last_ = &found->second;
-    return *last_;
+    recent_[RecentSlot(key)] = {key, &found->second};
+    return found->second;
   }
-  std::unordered_map<uint64_t, DicePattern> patterns_;
+  std::unordered_map<uint64_t, DicePattern> patterns_;  // nodes stay put: recent_ points into them
+  std::array<Recent, size_t{1} << kRecentBits> recent_{};
   size_t indices_ = 0;
-  uint64_t last_key_ = 0;
-  const DicePattern* last_ = nullptr;
 };
 thread_local PatternCache tls_patterns;
 thread_local std::vector<ClipVertex> tls_vertices;

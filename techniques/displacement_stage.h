@@ -151,6 +151,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
   // Whether every block of `depth` holding a pixel the patch's prism may cover (OccluderDepth::Hides)
   // is nearer than the prism by OccluderDepth::kMargin.
   bool HiddenBehind(const uint32_t (&corners)[3], const PatchBound& bound, const OccluderDepth& depth) const;
+  void ProjectCorners();  // adaptive dicing: every vertex's pixel position, for PixelPosition
   bool PixelPosition(uint32_t index, glm::vec2& pixels) const;  // false at or behind the eye plane
   int EdgeLevel(uint32_t a, uint32_t b) const;
   // Adaptive: from the patch's projected area, at most the longest edge's level.
@@ -204,6 +205,7 @@ class DisplacedSurfaceSource final : public GeometrySource {
   glm::vec3 eye_{0.0f};
   // DisplacementNormals::kSurface: per vertex, the surface gradients of u and v (world units^-1).
   std::vector<glm::vec3> grad_u_, grad_v_;
+  std::vector<glm::vec2> pixel_positions_;  // ProjectCorners': NaN at or behind the eye plane
   std::vector<PatchPlan> plans_;
   bool planned_ = false;
   int passes_ = 1;        // kOcclusionPasses where settings.occlusion_passes applies (SplitPasses)
