@@ -444,81 +444,12 @@ struct MicroVertexBuilder {
   }
 };
 
-// A tessellation pattern and what dicing reads of its points: each one's LOD group (corners 0,
-// edge e 1 + e, interior 4: MicroVertexHeights) and which are on the patch's boundary (corners and
-// edges, computed from the corners' own data) or inside it (interpolated in SIMD).
-struct DicePattern {
-  PatchTessellation tessellation;
-  std::vector<uint8_t> group;
-  std::vector<uint32_t> boundary, interior;
-};
-
-// Tessellation patterns by levels, per thread. Uniform dicing uses one; adaptive dicing a few
-// hundred (neighbouring patches share edge levels), each built once instead of for every patch.
-// Bounded: past kMaxIndices triangle indices held, the cache starts again.
-class PatternCache {
- public:
-  const DicePattern& Triangle(const std::array<int, 3>& outer, int inner) {
-    return Find(Key(false, outer, inner), [&](PatchTessellation& p) { TessellateTriangle(outer, inner, p); });
-  }
-  const DicePattern& Quad(int level) {
-    return Find(Key(true, {level, level, level}, level), [&](PatchTessellation& p) { TessellateQuad(level, p); });
-  }
-
- private:
-  static constexpr size_t kMaxIndices = size_t{1} << 22;  // 16 MB of indices
-  static uint64_t Key(bool quad, const std::array<int, 3>& outer, int inner) {
-    const auto level = [](int l) { return static_cast<uint64_t>(static_cast<uint16_t>(l)); };
-    return uint64_t{quad} << 63 | level(outer[0]) | level(outer[1]) << 16 | level(outer[2]) << 32 | level(inner) << 48;
-  }
-  // The map's lookup walked its nodes through cache misses (2 % of bench-sphere's adaptive frame),
-  // so a small direct-mapped table of recent keys answers first. Key 0 (levels 0) never occurs.
-  static constexpr int kRecentBits = 9;
-  struct Recent {
-    uint64_t key = 0;
-    const DicePattern* pattern = nullptr;
-  };
-  static size_t RecentSlot(uint64_t key) { return (key * 0x9E3779B97F4A7C15u) >> (64 - kRecentBits); }
-  template <class Build>
-  const DicePattern& Find(uint64_t key, Build&& build) {
-    Recent& recent = recent_[RecentSlot(key)];
-    if (recent.key == key) return *recent.pattern;
-    auto found = patterns_.find(key);
-    if (found == patterns_.end()) {
-      if (indices_ > kMaxIndices) patterns_.clear(), recent_.fill({}), indices_ = 0;
-      found = patterns_.try_emplace(key).first;
-      DicePattern& pattern = found->second;
-      build(pattern.tessellation);
-      for (size_t i = 0; i < pattern.tessellation.points.size(); ++i) {
-        const PatchPoint& p = pattern.tessellation.points[i];
-        pattern.group.push_back(static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4));
-        (p.corner >= 0 || p.edge >= 0 ? pattern.boundary : pattern.interior).push_back(static_cast<uint32_t>(i));
-      }
-      indices_ += pattern.tessellation.triangles.size();
-    }
-    recent_[RecentSlot(key)] = {key, &found->second};
-    return found->second;
-  }
-  std::unordered_map<uint64_t, DicePattern> patterns_;  // nodes stay put: recent_ points into them
-  std::array<Recent, size_t{1} << kRecentBits> recent_{};
-  size_t indices_ = 0;
-};
-thread_local PatternCache tls_patterns;
-thread_local std::vector<ClipVertex> tls_vertices;
-thread_local std::vector<uint32_t> tls_triangles;
-
-// Shape factor of a tessellation pattern laid on the equilateral reference triangle: the largest,
+// Shape factor of a triangle pattern laid on the equilateral reference triangle: the largest,
 // over its micro-triangles, of 2 / sin(theta), theta the micro-triangle's angle whose sine is
 // largest. It bounds the gradient of a linear interpolant of an L-Lipschitz function: with edges
 // e1, e2 from that vertex and their dual basis e1*, e2* (|ei*| = 1 / (|ei| sin theta)),
 // g = (f1 - f0) e1* + (f2 - f0) e2*, so |g| <= L (|e1||e1*| + |e2||e2*|) = 2 L / sin(theta).
-// Cached per thread by levels (uniform dicing uses one pattern).
-float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
-  thread_local std::unordered_map<uint32_t, float> cache;
-  const uint32_t key = static_cast<uint32_t>(outer[0]) | static_cast<uint32_t>(outer[1]) << 8 |
-                       static_cast<uint32_t>(outer[2]) << 16 | static_cast<uint32_t>(inner) << 24;
-  if (const auto found = cache.find(key); found != cache.end()) return found->second;
-  const PatchTessellation& pattern = tls_patterns.Triangle(outer, inner).tessellation;
+float ShapeFactorOf(const PatchTessellation& pattern) {
   const glm::vec2 r1(1.0f, 0.0f), r2(0.5f, 0.8660254f);  // reference corner 0 at the origin
   auto at = [&](uint32_t i) { return pattern.points[i].barycentric.y * r1 + pattern.points[i].barycentric.z * r2; };
   float factor = 0.0f;
@@ -531,9 +462,68 @@ float PatternShapeFactor(const std::array<int, 3>& outer, int inner) {
     }
     factor = std::max(factor, 2.0f / best_sin);
   }
-  cache.emplace(key, factor);
   return factor;
 }
+
+// A tessellation pattern and what dicing reads of its points: each one's LOD group (corners 0,
+// edge e 1 + e, interior 4: MicroVertexHeights) and which are on the patch's boundary (corners and
+// edges, computed from the corners' own data) or inside it (interpolated in SIMD); for a triangle
+// pattern its shape factor, which back-face culling reads.
+struct DicePattern {
+  PatchTessellation tessellation;
+  std::vector<uint8_t> group;
+  std::vector<uint32_t> boundary, interior;
+  float shape_factor = 0.0f;
+};
+
+// Tessellation patterns by levels, per thread. Uniform dicing uses one; adaptive dicing thousands
+// (neighbouring patches share edge levels), each built once instead of for every patch.
+// Bounded: past kMaxIndices triangle indices held, the cache starts again.
+class PatternCache {
+ public:
+  const DicePattern& Triangle(const std::array<int, 3>& outer, int inner) {
+    return Find(Key(false, outer, inner), [&](DicePattern& p) {
+      TessellateTriangle(outer, inner, p.tessellation);
+      p.shape_factor = ShapeFactorOf(p.tessellation);
+    });
+  }
+  const DicePattern& Quad(int level) {
+    return Find(Key(true, {level, level, level}, level), [&](DicePattern& p) { TessellateQuad(level, p.tessellation); });
+  }
+
+ private:
+  static constexpr size_t kMaxIndices = size_t{1} << 22;  // 16 MB of indices
+  static uint64_t Key(bool quad, const std::array<int, 3>& outer, int inner) {
+    const auto level = [](int l) { return static_cast<uint64_t>(static_cast<uint16_t>(l)); };
+    return uint64_t{quad} << 63 | level(outer[0]) | level(outer[1]) << 16 | level(outer[2]) << 32 | level(inner) << 48;
+  }
+  template <class Build>
+  const DicePattern& Find(uint64_t key, Build&& build) {
+    if (last_ != nullptr && key == last_key_) return *last_;
+    auto found = patterns_.find(key);
+    if (found == patterns_.end()) {
+      if (indices_ > kMaxIndices) patterns_.clear(), indices_ = 0;
+      found = patterns_.try_emplace(key).first;
+      DicePattern& pattern = found->second;
+      build(pattern);
+      for (size_t i = 0; i < pattern.tessellation.points.size(); ++i) {
+        const PatchPoint& p = pattern.tessellation.points[i];
+        pattern.group.push_back(static_cast<uint8_t>(p.corner >= 0 ? 0 : p.edge >= 0 ? 1 + p.edge : 4));
+        (p.corner >= 0 || p.edge >= 0 ? pattern.boundary : pattern.interior).push_back(static_cast<uint32_t>(i));
+      }
+      indices_ += pattern.tessellation.triangles.size();
+    }
+    last_key_ = key, last_ = &found->second;
+    return *last_;
+  }
+  std::unordered_map<uint64_t, DicePattern> patterns_;
+  size_t indices_ = 0;
+  uint64_t last_key_ = 0;
+  const DicePattern* last_ = nullptr;
+};
+thread_local PatternCache tls_patterns;
+thread_local std::vector<ClipVertex> tls_vertices;
+thread_local std::vector<uint32_t> tls_triangles;
 
 // Condition number of the in-plane affine map from the equilateral reference triangle (unit sides)
 // to triangle p0 p1 p2 (the ratio of its singular values); infinite when degenerate.
@@ -592,7 +582,7 @@ std::span<const uint32_t> DisplacedSurfaceSource::DicePatch(size_t patch, std::v
 //  * Without delta the micro-triangle is a graph of heights eta over the distorted flat one T(flat):
 //    its normal is det(T) 2A (n - g), A > 0 the flat area (the pattern keeps the patch's winding),
 //    |g| <= H |T^-1| F (the dual edges of T(flat) are T^-T those of the flat one; F =
-//    PatternShapeFactor * ReferenceMapCondition bounds sum |e_k| |e_k*| = 2 / sin(theta) there).
+//    ShapeFactorOf(pattern) * ReferenceMapCondition bounds sum |e_k| |e_k*| = 2 / sin(theta) there).
 //    delta adds at most 2A (F / 2) rho, rho = 2 Lambda sigma (|T| + H) + (Lambda sigma)^2 (with
 //    |e_b| |e_c| = 2A / sin(theta) <= A F). So with d = det T's lower bound,
 //    tan(tau) = (d |g| + (F / 2) rho) / (d - (F / 2) rho) bounds the micro-normals' angle from n.
@@ -657,7 +647,7 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
   if (!(stretch < 0.5f)) return false;
   const float t_norm = 1.0f + stretch, t_inverse_norm = 1.0f / (1.0f - stretch);
   const float det_min = (1.0f - stretch) * (1.0f - stretch);
-  const float f = PatternShapeFactor(outer, inner) * ReferenceMapCondition(p[0], p[1], p[2]);
+  const float f = tls_patterns.Triangle(outer, inner).shape_factor * ReferenceMapCondition(p[0], p[1], p[2]);
   const float g = h * t_inverse_norm * f;
   const float ls = lambda_lip * sigma;
   const float perturbation = 0.5f * f * (2.0f * ls * (t_norm + h) + ls * ls);
