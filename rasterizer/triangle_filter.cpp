@@ -1,5 +1,6 @@
 #include "rasterizer/triangle_filter.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #undef HWY_TARGET_INCLUDE
@@ -36,7 +37,10 @@ HWY_INLINE void GatherPositions(const int32_t* HWY_RESTRICT xy, VI index, VI& x,
 #endif
 }
 
-size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
+// Triangles t .. t + lanes - 1, whose indices start at `indices` (lanes <= the vector's): the
+// numbers of those kept go to kept + count; returns the new count.
+HWY_INLINE size_t FilterVector(const TriangleFilterInput& in, const uint32_t* HWY_RESTRICT indices, size_t t,
+                               size_t lanes, uint32_t* HWY_RESTRICT kept, size_t count) {
   const hn::ScalableTag<int32_t> di;
   const hn::RebindToUnsigned<decltype(di)> du;
   using VI = hn::Vec<decltype(di)>;
@@ -45,10 +49,9 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
   const VI zero = hn::Zero(di), one = hn::Set(di, 1), unprojected_x = hn::Set(di, kUnprojectedX);
   const VI last_x = hn::Set(di, in.viewport.width - 1), last_y = hn::Set(di, in.viewport.height - 1);
   const VI half = hn::Set(di, 128), round_up = hn::Set(di, 255), small = hn::Set(di, kSmallEdge);
-  size_t count = 0, t = 0;
-  for (; t + n <= in.triangle_count; t += n) {
+  {
     hn::Vec<decltype(du)> ia, ib, ic;
-    hn::LoadInterleaved3(du, in.indices + 3 * t, ia, ib, ic);
+    hn::LoadInterleaved3(du, indices, ia, ib, ic);
     const VI a = hn::BitCast(di, ia), b = hn::BitCast(di, ib), c = hn::BitCast(di, ic);
     VI x0, y0, x1, y1, x2, y2;
     GatherPositions(in.xy, a, x0, y0), GatherPositions(in.xy, b, x1, y1), GatherPositions(in.xy, c, x2, y2);
@@ -62,7 +65,7 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     if (in.cull == CullMode::kBack) culled = hn::Or(culled, hn::Not(front));
     if (in.cull == CullMode::kFront) culled = hn::Or(culled, front);
     // A vector of culled triangles, as a patch on a closed surface's far side gives: none kept.
-    if (hn::AllTrue(di, hn::AndNot(hn::Or(unprojected, large), culled))) continue;
+    if (hn::AllTrue(di, hn::AndNot(hn::Or(unprojected, large), culled))) return count;
     const VI min_x = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(x0, x1), x2), half), round_up)), zero);
     const VI min_y = hn::Max(hn::ShiftRight<8>(hn::Add(hn::Sub(hn::Min(hn::Min(y0, y1), y2), half), round_up)), zero);
     const VI max_x = hn::Min(hn::ShiftRight<8>(hn::Sub(hn::Max(hn::Max(x0, x1), x2), half)), last_x);
@@ -106,7 +109,7 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
     covers = hn::Or(covers, hn::And(tall, covers_centre(false, true)));
     covers = hn::Or(covers, hn::And(hn::And(wide, tall), covers_centre(true, true)));
     const MI drawable = hn::AndNot(hn::Or(culled, empty), hn::Or(hn::Not(tested), covers));
-    const MI keep = hn::Or(hn::Or(unprojected, large), drawable);
+    const MI keep = hn::And(hn::FirstN(di, lanes), hn::Or(hn::Or(unprojected, large), drawable));
     // The kept lanes' numbers one bit at a time: about one lane in ten survives on diced patches,
     // and Highway 1.0's AVX2 Compress copied its 1 KB table onto the stack on every call (a quarter
     // of this function's time on Zen 3).
@@ -116,8 +119,24 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
       kept[count++] = static_cast<uint32_t>(t + static_cast<size_t>(__builtin_ctzll(lanes)));
     }
   }
-  for (; t < in.triangle_count; ++t) kept[count++] = static_cast<uint32_t>(t);  // setup decides
   return count;
+}
+
+size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
+  const size_t n = hn::Lanes(hn::ScalableTag<int32_t>());
+  size_t count = 0, t = 0;
+  for (; t + n <= in.triangle_count; t += n) count = FilterVector(in, in.indices + 3 * t, t, n, kept, count);
+  if (t == in.triangle_count) return count;
+  // The last triangles, which fill no whole vector (about half a vector of a patch's hundred or so,
+  // kept unfiltered they were a sixth of what setup saw on bench-sphere's adaptive dicing): the
+  // lanes past them repeat the last one and are not kept.
+  constexpr size_t kMaxLanes = hn::MaxLanes(hn::ScalableTag<int32_t>());
+  uint32_t last[3 * kMaxLanes];
+  const size_t lanes = in.triangle_count - t;
+  for (size_t i = 0; i < n; ++i) {
+    for (int j = 0; j < 3; ++j) last[3 * i + j] = in.indices[3 * (t + std::min(i, lanes - 1)) + j];
+  }
+  return FilterVector(in, last, t, lanes, kept, count);
 }
 
 }  // namespace HWY_NAMESPACE

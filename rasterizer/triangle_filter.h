@@ -3,7 +3,7 @@
 // setup would reject for their own sake — zero area, culled, no pixel centre in the box, or a box
 // of up to 2x2 pixels none of whose centres they cover — without its branches, so setup sees only the few that may
 // draw. It keeps, for setup to decide, triangles with an edge of 8 pixels or more (it decides in
-// int32) and the last triangles of a batch that fill no whole vector.
+// int32).
 #pragma once
 
 #include <cstddef>

@@ -89,7 +89,7 @@ std::vector<uint32_t> Filter(const Batch& b, const Viewport& viewport, CullMode 
 TEST_CASE("the triangle filter drops exactly the micro-triangles setup's rules drop", "[raster][simd]") {
   const Viewport viewport{97, 61};
   std::mt19937 rng(21);
-  const size_t triangles = 4003;  // not a whole number of vectors: the last ones are kept for setup
+  const size_t triangles = 4003;  // not a whole number of vectors: the last ones are decided too
   const Batch b = RandomBatch(rng, triangles, 1.5, viewport);
   for (const CullMode cull : {CullMode::kNone, CullMode::kBack, CullMode::kFront}) {
     ForEachTarget([&] {
@@ -97,7 +97,6 @@ TEST_CASE("the triangle filter drops exactly the micro-triangles setup's rules d
       std::vector<bool> in_kept(triangles, false);
       for (const uint32_t t : kept) in_kept[t] = true;
       size_t wrong = 0, dropped = 0, setup_kept_but_filtered = 0;
-      const size_t vector_end = triangles - triangles % 16;  // at most 16 lanes: a tail below this is unfiltered
       for (size_t t = 0; t < triangles; ++t) {
         const uint32_t* i = &b.indices[3 * t];
         const ScreenVertex &v0 = b.vertices[i[0]], &v1 = b.vertices[i[1]], &v2 = b.vertices[i[2]];
@@ -106,7 +105,7 @@ TEST_CASE("the triangle filter drops exactly the micro-triangles setup's rules d
         const int64_t longest = std::max({std::abs(v1.x - v0.x), std::abs(v1.y - v0.y), std::abs(v2.x - v0.x),
                                           std::abs(v2.y - v0.y)});
         const bool expected = clipped || longest >= 8 * kSubpixelOne || MayCoverAPixel(v0, v1, v2, viewport, cull);
-        if (t < vector_end) wrong += in_kept[t] != expected;
+        wrong += in_kept[t] != expected;
         dropped += !in_kept[t];
         alignas(8) std::byte storage[TriangleSetupBytes(0)];
         auto& setup = *reinterpret_cast<TriangleSetup*>(storage);
@@ -154,6 +153,26 @@ TEST_CASE("the triangle filter keeps every triangle setup keeps, small or large"
     INFO(setup_kept << " kept by setup, " << missing << " of those (or of the clipped) dropped by the filter");
     CHECK(setup_kept > 500);
     CHECK(missing == 0);
+  });
+}
+
+TEST_CASE("the triangle filter decides a batch's last triangles, and batches shorter than a vector, alike", "[raster][simd]") {
+  const Viewport viewport{97, 61};
+  std::mt19937 rng(23);
+  const Batch b = RandomBatch(rng, 40, 1.5, viewport);
+  ForEachTarget([&] {
+    const std::vector<uint32_t> all = Filter(b, viewport, CullMode::kBack);
+    for (size_t count = 1; count <= 40; ++count) {
+      Batch first = b;
+      first.indices.resize(3 * count);
+      std::vector<uint32_t> expected;
+      for (const uint32_t t : all) {
+        if (t < count) expected.push_back(t);
+      }
+      INFO("the first " << count << " triangles");
+      CHECK(Filter(first, viewport, CullMode::kBack) == expected);
+    }
+    CHECK(all.size() < 30);  // mostly sub-pixel and half culled: the last ones are not all kept
   });
 }
 
