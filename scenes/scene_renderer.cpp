@@ -23,6 +23,7 @@ struct SceneRenderer::ObjectDraw {
   Technique technique;
   DrawCommand command;
   float height_slope = -1.0f;  // displacement with a fixed height mip: HeightSlopeBound, for back-face culling
+  std::vector<PatchCone> patch_cones;  // and its triangle patches' PatchCones, the same in every frame
   DisplacedSurfaceSource* displaced = nullptr;  // geometry, when it is a displacement's
 };
 
@@ -135,6 +136,9 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
                               : SurfaceShader(draw->technique, draw->params.write_depth);
     if (draw->technique == Technique::kDisplacement && HeightLodOf(object, settings) >= 0.0f) {
       draw->height_slope = HeightSlopeBound(*object.material.height);  // once: O(texels)
+      DisplacementSettings displacement = object.displacement;
+      displacement.height_slope = draw->height_slope;
+      draw->patch_cones = PatchCones(draw->vertices, object.mesh->indices, displacement);
     }
     draw->command.params = &draw->params;
     objects_.push_back(std::move(draw));
@@ -200,6 +204,7 @@ std::unique_ptr<GeometrySource> SceneRenderer::MakeGeometry(size_t i, const glm:
     // Uniform dicing dices every patch in view: it is bench-spec's D, the same work as llvmpipe's.
     displacement.occlusion_passes = !shadow_pass && occlusion_passes_ && DicesAdaptively(object, settings_);
     const bool quads = displacement.uniform && !object.quad_patches.empty();
+    if (!quads) displacement.patch_cones = draw.patch_cones;
     return std::make_unique<DisplacedSurfaceSource>(
         draw.vertices, quads ? std::span<const uint32_t>() : std::span<const uint32_t>(object.mesh->indices),
         quads ? std::span<const uint32_t>(object.quad_patches) : std::span<const uint32_t>(), *object.material.height,

@@ -31,6 +31,14 @@ bool PositionLess(const glm::vec3& a, const glm::vec3& b) {
   return a.z < b.z;
 }
 
+float MaxDisplacementOf(const DisplacementSettings& settings) {
+  return std::max(std::fabs(settings.bias), std::fabs(settings.scale + settings.bias));
+}
+
+// The view-independent half of CulledAsBackFacing (defined beside it).
+PatchCone ConeOf(const SurfaceVertices& vertices, const uint32_t (&c)[3], float max_displacement, float scale,
+                 float height_slope);
+
 }  // namespace
 
 float HeightSlopeBound(const Texture& height) {
@@ -99,7 +107,7 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
   for (uint32_t i : quads) {
     if (i >= vertices.positions.size()) throw std::invalid_argument("displacement: index out of range");
   }
-  max_displacement_ = std::max(std::fabs(settings.bias), std::fabs(settings.scale + settings.bias));
+  max_displacement_ = MaxDisplacementOf(settings);
   const int level = settings.uniform ? settings.uniform_level : settings.max_level;
   const size_t per_patch = static_cast<size_t>(level) * level * 3 / 2 + 1;
   patches_per_chunk_ = std::max<size_t>(1, kMicroTrianglesPerChunk / (settings.uniform ? per_patch : 64));
@@ -275,7 +283,12 @@ DisplacedSurfaceSource::PatchPlan DisplacedSurfaceSource::PlanTriangle(size_t pa
   const PatchBound bound = BoundOf(c);
   if (CulledByFrustum(c, bound)) {
     plan.cull = Cull::kFrustum;
-  } else if (settings_.cull_back_faces && CulledAsBackFacing(c, outer, inner)) {
+  } else if (settings_.cull_back_faces &&
+             CulledAsBackFacing(c,
+                                settings_.patch_cones.empty()
+                                    ? ConeOf(vertices_, c, max_displacement_, settings_.scale, settings_.height_slope)
+                                    : settings_.patch_cones[patch],
+                                outer, inner)) {
     plan.cull = Cull::kBackFace;
   }
   return plan;
@@ -593,45 +606,44 @@ std::span<const uint32_t> DisplacedSurfaceSource::DicePatch(size_t patch, std::v
 // The margin keeps nearly edge-on micro-triangles away from the orientation flip that snapping to
 // 1/256 px could cause. The bound is loose where tightness would need dicing: a height field whose
 // slopes reach 1 (45 degree micro-facets) leaves only patches seen nearly from behind.
-bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const std::array<int, 3>& outer,
-                                                int inner) const {
-  // sin(2 degrees): a 1 px micro-triangle then keeps a projected area of ~0.017 px^2, above the
-  // ~0.007 px^2 its three vertices can move by when snapped to 1/256 px.
-  constexpr float kMarginRadians = 0.035f;
-  if (!eye_known_ || settings_.height_lod < 0.0f) return false;
-  const glm::vec3 p[3] = {vertices_.positions[c[0]], vertices_.positions[c[1]], vertices_.positions[c[2]]};
+namespace {
+
+PatchCone ConeOf(const SurfaceVertices& vertices, const uint32_t (&c)[3], float max_displacement, float scale,
+                 float height_slope) {
+  PatchCone cone;
+  const glm::vec3 p[3] = {vertices.positions[c[0]], vertices.positions[c[1]], vertices.positions[c[2]]};
   const glm::vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
   const glm::vec3 cross = glm::cross(e1, e2);
   const float area2 = glm::length(cross);
-  if (!(area2 > 0.0f) || !std::isfinite(area2)) return false;
+  if (!(area2 > 0.0f) || !std::isfinite(area2)) return cone;
   const glm::vec3 n = cross / area2;
-  for (const glm::vec3& corner : p) {
-    if (glm::dot(n, eye_ - corner) >= 0.0f) return false;  // the flat patch itself faces the eye somewhere
-  }
   glm::vec3 nu[3];
   float mu = 0.0f, sigma = 0.0f, x_min = 1.0f, min_pair = 1.0f;
   for (int i = 0; i < 3; ++i) {
-    const float* v = vertices_.varyings.data() + static_cast<size_t>(c[i]) * kSurfaceVaryingCount;
+    const float* v = vertices.varyings.data() + static_cast<size_t>(c[i]) * kSurfaceVaryingCount;
     nu[i] = glm::vec3(v[kVaryingNormal], v[kVaryingNormal + 1], v[kVaryingNormal + 2]);
     const float len = glm::length(nu[i]);
-    if (!(len > 0.0f)) return false;
+    if (!(len > 0.0f)) return cone;
     nu[i] /= len;
     mu = std::max(mu, glm::length(nu[i] - n));
     sigma = std::max(sigma, glm::length(nu[i] - n * glm::dot(n, nu[i])));
     x_min = std::min(x_min, glm::dot(nu[i], n));
   }
   for (int i = 0; i < 3; ++i) min_pair = std::min(min_pair, glm::dot(nu[i], nu[(i + 1) % 3]));
-  if (!(x_min > 0.0f) || !(min_pair > 1e-4f)) return false;
+  if (!(x_min > 0.0f) || !(min_pair > 1e-4f)) return cone;
   // In-plane gradients by the Gram matrix: grad b1, grad b2 (duals of e1, e2), grad u, grad v.
   const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
   const float gram = g11 * g22 - g12 * g12;
-  if (!(gram > 0.0f)) return false;
+  if (!(gram > 0.0f)) return cone;
   auto gradient = [&](float x1, float x2) { return ((g22 * x1 - g12 * x2) * e1 + (g11 * x2 - g12 * x1) * e2) / gram; };
   const glm::vec3 grad_b1 = gradient(1.0f, 0.0f), grad_b2 = gradient(0.0f, 1.0f);
-  const glm::vec2 d1 = UvOf(c[1]) - UvOf(c[0]), d2 = UvOf(c[2]) - UvOf(c[0]);
+  const auto uv = [&](uint32_t i) {
+    const float* v = vertices.varyings.data() + static_cast<size_t>(i) * kSurfaceVaryingCount;
+    return glm::vec2(v[kVaryingUv], v[kVaryingUv + 1]);
+  };
+  const glm::vec2 d1 = uv(c[1]) - uv(c[0]), d2 = uv(c[2]) - uv(c[0]);
   const glm::vec3 grad_u = gradient(d1.x, d2.x), grad_v = gradient(d1.y, d2.y);
-  const float l = std::fabs(settings_.scale) * settings_.height_slope *
-                  std::sqrt(glm::dot(grad_u, grad_u) + glm::dot(grad_v, grad_v));
+  const float l = std::fabs(scale) * height_slope * std::sqrt(glm::dot(grad_u, grad_u) + glm::dot(grad_v, grad_v));
   // X = (nu1 - nu0) grad_b1^T + (nu2 - nu0) grad_b2^T; its normal row and (bounds of) its norms.
   const glm::vec3 dn1 = nu[1] - nu[0], dn2 = nu[2] - nu[0];
   const float lb1 = glm::length(grad_b1), lb2 = glm::length(grad_b2);
@@ -639,26 +651,64 @@ bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const st
   const float x_norm = glm::length(dn1) * lb1 + glm::length(dn2) * lb2;
   const float x_plane_norm =
       glm::length(dn1 - n * glm::dot(n, dn1)) * lb1 + glm::length(dn2 - n * glm::dot(n, dn2)) * lb2;
-  const float d = max_displacement_;
+  const float d = max_displacement;
   const float lambda_max = d / x_min;
   const float lambda_lip = l / x_min + d * (x_normal_row + mu * x_norm) / (x_min * x_min);
   const float h = lambda_max * x_normal_row + lambda_lip;
   const float stretch = lambda_max * x_plane_norm;  // |T - I|
-  if (!(stretch < 0.5f)) return false;
-  const float t_norm = 1.0f + stretch, t_inverse_norm = 1.0f / (1.0f - stretch);
-  const float det_min = (1.0f - stretch) * (1.0f - stretch);
-  const float f = tls_patterns.Triangle(outer, inner).shape_factor * ReferenceMapCondition(p[0], p[1], p[2]);
-  const float g = h * t_inverse_norm * f;
+  if (!(stretch < 0.5f)) return cone;
+  const float t_norm = 1.0f + stretch;
   const float ls = lambda_lip * sigma;
-  const float perturbation = 0.5f * f * (2.0f * ls * (t_norm + h) + ls * ls);
+  cone.normal = n;
+  for (int i = 0; i < 3; ++i) cone.corner_normals[i] = nu[i];
+  cone.bend = h;
+  cone.inverse_stretch = 1.0f / (1.0f - stretch);
+  cone.det_min = (1.0f - stretch) * (1.0f - stretch);
+  cone.spread = 2.0f * ls * (t_norm + h) + ls * ls;
+  cone.reference_condition = ReferenceMapCondition(p[0], p[1], p[2]);
+  cone.reach = d / std::sqrt(min_pair);
+  cone.usable = true;
+  return cone;
+}
+
+}  // namespace
+
+std::vector<PatchCone> PatchCones(const SurfaceVertices& vertices, std::span<const uint32_t> triangles,
+                                  const DisplacementSettings& settings) {
+  std::vector<PatchCone> cones(triangles.size() / 3);
+  const float max_displacement = MaxDisplacementOf(settings);
+  ParallelForRanges(tbb::blocked_range<size_t>(0, cones.size(), kPatchesPlannedPerTask),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t patch = range.begin(); patch != range.end(); ++patch) {
+                        const uint32_t c[3] = {triangles[3 * patch], triangles[3 * patch + 1], triangles[3 * patch + 2]};
+                        cones[patch] = ConeOf(vertices, c, max_displacement, settings.scale, settings.height_slope);
+                      }
+                    });
+  return cones;
+}
+
+bool DisplacedSurfaceSource::CulledAsBackFacing(const uint32_t (&c)[3], const PatchCone& cone,
+                                                const std::array<int, 3>& outer, int inner) const {
+  // sin(2 degrees): a 1 px micro-triangle then keeps a projected area of ~0.017 px^2, above the
+  // ~0.007 px^2 its three vertices can move by when snapped to 1/256 px.
+  constexpr float kMarginRadians = 0.035f;
+  if (!eye_known_ || settings_.height_lod < 0.0f || !cone.usable) return false;
+  const glm::vec3 p[3] = {vertices_.positions[c[0]], vertices_.positions[c[1]], vertices_.positions[c[2]]};
+  const glm::vec3& n = cone.normal;
+  for (const glm::vec3& corner : p) {
+    if (glm::dot(n, eye_ - corner) >= 0.0f) return false;  // the flat patch itself faces the eye somewhere
+  }
+  const float f = tls_patterns.Triangle(outer, inner).shape_factor * cone.reference_condition;
+  const float g = cone.bend * cone.inverse_stretch * f;
+  const float perturbation = 0.5f * f * cone.spread;
+  const float det_min = cone.det_min;
   if (!(perturbation < det_min)) return false;
   const float tau = std::atan((det_min * g + perturbation) / (det_min - perturbation));
   if (!(tau + kMarginRadians < 1.5707963f)) return false;
   const float sin_limit = std::sin(tau + kMarginRadians);
-  const float reach = d / std::sqrt(min_pair);
   for (int i = 0; i < 3; ++i) {
-    for (float side : {-reach, reach}) {
-      const glm::vec3 to_eye = eye_ - (p[i] + nu[i] * side);
+    for (float side : {-cone.reach, cone.reach}) {
+      const glm::vec3 to_eye = eye_ - (p[i] + cone.corner_normals[i] * side);
       if (!(glm::dot(n, to_eye) <= -sin_limit * glm::length(to_eye))) return false;
     }
   }

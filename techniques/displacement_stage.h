@@ -34,6 +34,19 @@ class OccluderDepth;
 // memory stays bounded anyway (chunks are drained in waves); the cap bounds the time.
 constexpr size_t kDefaultMaxMicroTriangles = size_t{1} << 26;
 
+// What back-face culling before dicing (DisplacedSurfaceSource::CulledAsBackFacing) knows of a
+// triangle patch whatever the view: its flat normal, its unit corner normals and the terms of the
+// micro-normals' cone bound that depend neither on the eye nor on the dicing levels.
+struct PatchCone {
+  glm::vec3 normal{0.0f}, corner_normals[3] = {};
+  float bend = 0.0f;             // H: the bound on the micro-edges' rise off the distorted plane
+  float inverse_stretch = 0.0f;  // bound on |T^-1|
+  float det_min = 0.0f;          // lower bound of det T
+  float spread = 0.0f;           // rho: what the displacement's in-plane drift adds
+  float reference_condition = 0.0f, reach = 0.0f;
+  bool usable = false;  // false: degenerate, or curved too much for the bound; never culled
+};
+
 struct DisplacementSettings {
   bool uniform = false;       // true: every patch at uniform_level (bench-spec D)
   int uniform_level = 16;
@@ -54,6 +67,10 @@ struct DisplacementSettings {
   // can face the eye. Needs a fixed height_lod (see CulledAsBackFacing) and a perspective view.
   bool cull_back_faces = false;
   float height_slope = -1.0f;  // HeightSlopeBound(height), if known; < 0: computed when needed
+  // PatchCones of these vertices, triangle patches and settings, if the caller keeps them for a
+  // mesh it draws in many frames (else each frame works them out again: a twentieth of
+  // bench-sphere's adaptive frame). Empty, or one per triangle patch.
+  std::span<const PatchCone> patch_cones;
   // Occlusion culling in passes (any base; triangle patches, a perspective view): the patches are
   // drawn in kOcclusionPasses frames over the same tiles, nearest first (SplitPasses), and each
   // pass skips the patches the depth of those before hides (BeginPass). Only for a draw that tests
@@ -69,6 +86,10 @@ struct DisplacementSettings {
 // horizontal neighbours times the level's width (a bilinear function's x-derivative is a convex
 // combination of those differences), Sy likewise. O(texels); compute once per texture.
 float HeightSlopeBound(const Texture& height);
+
+// Each triangle patch's PatchCone, for settings' scale, bias and height_slope (which must be set).
+std::vector<PatchCone> PatchCones(const SurfaceVertices& vertices, std::span<const uint32_t> triangles,
+                                  const DisplacementSettings& settings);
 
 // Triangles TessellateTriangle(outer, inner) produces, without tessellating.
 size_t PatternTriangleCount(const std::array<int, 3>& outer, int inner);
@@ -147,7 +168,8 @@ class DisplacedSurfaceSource final : public GeometrySource {
   };
   PatchBound BoundOf(std::span<const uint32_t> corners) const;
   bool CulledByFrustum(std::span<const uint32_t> corners, const PatchBound& bound) const;
-  bool CulledAsBackFacing(const uint32_t (&corners)[3], const std::array<int, 3>& outer, int inner) const;
+  bool CulledAsBackFacing(const uint32_t (&corners)[3], const PatchCone& cone, const std::array<int, 3>& outer,
+                          int inner) const;
   // Whether every block of `depth` holding a pixel the patch's prism may cover (OccluderDepth::Hides)
   // is nearer than the prism by OccluderDepth::kMargin.
   bool HiddenBehind(const uint32_t (&corners)[3], const PatchBound& bound, const OccluderDepth& depth) const;

@@ -123,6 +123,15 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
   INFO(c.name << ": " << front_facing << " front-facing micro-triangles among " << checked
               << " of culled patches");
   CHECK(front_facing == 0);
+  // The cones worked out once for many frames (the scene renderer's) cull the same patches.
+  settings.height_slope = HeightSlopeBound(height);
+  const std::vector<PatchCone> cones = PatchCones(vertices, c.mesh.indices, settings);
+  settings.patch_cones = cones;
+  DisplacedSurfaceSource kept_cones(vertices, c.mesh.indices, {}, height, settings, c.view_projection, kSize, kSize);
+  kept_cones.Prepare();
+  size_t differing = 0;
+  for (size_t patch = 0; patch < source.PatchCount(); ++patch) differing += kept_cones.PatchCulled(patch) != source.PatchCulled(patch);
+  CHECK(differing == 0);
   culled = source.BackFaceCulledPatches();
   patches = source.PatchCount();
 }
