@@ -4,8 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "rasterizer/parallel_loop.h"
-
 namespace knurl {
 
 // Triangles per front-end chunk: small enough to balance two threads on a 16k-triangle sphere,
@@ -47,16 +45,12 @@ IndexedMeshSource::IndexedMeshSource(std::span<const glm::vec3> positions,
   }
 }
 
-void IndexedMeshSource::Prepare() {
-  clip_vertices_.resize(positions_.size());
-  ParallelForRanges(tbb::blocked_range<size_t>(0, positions_.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      ClipVertex& v = clip_vertices_[i];
-      v.clip = mvp_ * glm::vec4(positions_[i], 1.0f);
-      const float* src = varyings_.data() + i * varying_count_;
-      std::copy(src, src + varying_count_, v.varyings.begin());
-    }
-  });
+ClipVertex IndexedMeshSource::Transformed(uint32_t index) const {
+  ClipVertex v;
+  v.clip = mvp_ * glm::vec4(positions_[index], 1.0f);
+  const float* src = varyings_.data() + static_cast<size_t>(index) * varying_count_;
+  std::copy(src, src + varying_count_, v.varyings.begin());
+  return v;
 }
 
 size_t IndexedMeshSource::ChunkCount() const {
@@ -69,12 +63,17 @@ void IndexedMeshSource::EmitChunk(size_t chunk, Binner& sink) const {
   const size_t end = std::min(indices_.size(), begin + 3 * kTrianglesPerChunk);
   const VertexRange range = chunk_vertices_[chunk];
   if (range.count <= end - begin) {
-    sink.AddIndexed(std::span(clip_vertices_).subspan(range.first, range.count),
-                    std::span(chunk_indices_).subspan(begin, end - begin));
+    // The chunk's vertices, transformed here into the thread's buffer (still in cache for the
+    // binner) rather than all of them in a parallel loop of their own before the chunks: bench-sphere
+    // T's frame then had one fork and join less.
+    thread_local std::vector<ClipVertex> vertices;
+    vertices.resize(range.count);
+    for (uint32_t i = 0; i < range.count; ++i) vertices[i] = Transformed(range.first + i);
+    sink.AddIndexed(vertices, std::span(chunk_indices_).subspan(begin, end - begin));
     return;
   }
   for (size_t i = begin; i < end; i += 3) {
-    sink.Add(clip_vertices_[indices_[i]], clip_vertices_[indices_[i + 1]], clip_vertices_[indices_[i + 2]]);
+    sink.Add(Transformed(indices_[i]), Transformed(indices_[i + 1]), Transformed(indices_[i + 2]));
   }
 }
 

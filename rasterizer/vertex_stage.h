@@ -1,9 +1,8 @@
 // Vertex stage: an indexed mesh through a model-view-projection matrix, with per-vertex float
-// varyings supplied by the caller (a technique decides what they mean). Positions are transformed
-// once per frame, in parallel; triangles are then handed to the binner chunk by chunk: as an
-// indexed batch over the vertices the chunk uses (projected once each, filtered in SIMD) where
-// those lie close together in the vertex array, as the usual strip- or grid-ordered mesh has them,
-// and triangle by triangle otherwise.
+// varyings supplied by the caller (a technique decides what they mean). Triangles are handed to
+// the binner chunk by chunk: as an indexed batch over the vertices the chunk uses (transformed and
+// projected once each, filtered in SIMD) where those lie close together in the vertex array, as
+// the usual strip- or grid-ordered mesh has them, and triangle by triangle otherwise.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +28,6 @@ class IndexedMeshSource final : public GeometrySource {
   void SetModelViewProjection(const glm::mat4& model_view_projection) { mvp_ = model_view_projection; }
 
   int VaryingCount() const override { return varying_count_; }
-  void Prepare() override;
   size_t ChunkCount() const override;
   void EmitChunk(size_t chunk, Binner& sink) const override;
 
@@ -47,7 +45,7 @@ class IndexedMeshSource final : public GeometrySource {
   };
   std::vector<VertexRange> chunk_vertices_;
   std::vector<uint32_t> chunk_indices_;
-  std::vector<ClipVertex> clip_vertices_;
+  ClipVertex Transformed(uint32_t index) const;  // vertex `index` in clip space, with its varyings
 };
 
 }  // namespace knurl
