@@ -25,7 +25,6 @@ uint32_t AppendSide(const std::array<glm::vec3, 3>& corners, int side, int segme
     p.barycentric = a + (b - a) * t;
     if (outer) {
       p.edge = static_cast<int8_t>(side);
-      p.edge_t = t;
       p.edge_step = static_cast<int16_t>(i);
       if (i == 0) p.corner = static_cast<int8_t>(side);
     }

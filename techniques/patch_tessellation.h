@@ -18,8 +18,9 @@ struct PatchPoint {
   glm::vec3 barycentric;  // weights of corners 0, 1, 2
   int8_t edge = -1;       // outer edge (0: corners 0-1, 1: 1-2, 2: 2-0) the point lies on, or -1
   int8_t corner = -1;     // the corner it is, or -1
-  float edge_t = 0.0f;    // parameter along that edge from its first corner (0) to its second (1)
-  int16_t edge_step = 0;  // edge_t = edge_step / (the edge's segments): lets the other side count from its end
+  // The point's step along that edge from its first corner, of the edge's segments (its parameter
+  // is edge_step / segments): lets the other side count from its end.
+  int16_t edge_step = 0;
 };
 
 struct PatchTessellation {
