@@ -61,12 +61,11 @@ void Binner::SetupAndBin(const ClipVertex& a, const ClipVertex& b, const ClipVer
   arena_used_ += record_bytes_;
 }
 
-void Binner::SetupAndBinUnclipped() {
-  ReserveRecords(unclipped_.size() / 3);
-  const size_t written = SetupProjectedTriangles(projected_, unclipped_, config_.varying_count, config_.viewport,
+void Binner::SetupAndBinUnclipped(std::span<const uint32_t> corners) {
+  ReserveRecords(corners.size() / 3);
+  const size_t written = SetupProjectedTriangles(projected_, corners, config_.varying_count, config_.viewport,
                                                  config_.cull, arena_.data() + arena_used_, record_bytes_);
   for (size_t i = 0; i < written; ++i, arena_used_ += record_bytes_) Bin(arena_used_);
-  unclipped_.clear();
 }
 
 void Binner::Bin(size_t offset) {
@@ -94,26 +93,28 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
   const size_t triangle_count = triangles.size() / 3;
   submitted_ += triangle_count;
   kept_.resize(triangle_count);
-  const size_t kept = FilterTriangles({fixed_xy_.data(), triangles.data(),
-                                       triangle_count, config_.viewport, config_.cull},
-                                      kept_.data());
+  kept_corners_.resize(triangles.size());
+  TriangleFilterOutput filtered{kept_.data(), kept_corners_.data()};
+  const size_t kept =
+      FilterTriangles({fixed_xy_.data(), triangles.data(), triangle_count, config_.viewport, config_.cull}, filtered);
+  if (!filtered.unprojected) {  // no plane cuts any: a diced patch in view, the common case
+    SetupAndBinUnclipped(std::span(kept_corners_).first(3 * kept));
+    return;
+  }
   // The triangles no plane cuts are set up together, those before a clipped one first, so the
   // tile lists keep the submission order.
-  unclipped_.clear();
+  size_t unclipped_first = 0;  // of the kept triangles in kept_corners_ not yet set up
   for (size_t k = 0; k < kept; ++k) {
-    const size_t t = 3 * size_t{kept_[k]};
-    const uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
-    const uint32_t all = outcodes_[a] & outcodes_[b] & outcodes_[c] & ~kNotProjectable;
-    if (all != 0) continue;  // outside one plane entirely
-    if ((outcodes_[a] | outcodes_[b] | outcodes_[c]) == 0) {
-      unclipped_.insert(unclipped_.end(), {a, b, c});
-      continue;
-    }
-    SetupAndBinUnclipped();
+    const uint32_t* corner = &kept_corners_[3 * k];
+    const uint32_t a = outcodes_[corner[0]], b = outcodes_[corner[1]], c = outcodes_[corner[2]];
+    if ((a | b | c) == 0) continue;  // set up with its unclipped neighbours
+    SetupAndBinUnclipped(std::span(kept_corners_).subspan(3 * unclipped_first, 3 * (k - unclipped_first)));
+    unclipped_first = k + 1;
+    if ((a & b & c & ~kNotProjectable) != 0) continue;  // outside one plane entirely
     --submitted_;  // Add counts it again
-    Add(vertices[a], vertices[b], vertices[c]);
+    Add(vertices[corner[0]], vertices[corner[1]], vertices[corner[2]]);
   }
-  SetupAndBinUnclipped();
+  SetupAndBinUnclipped(std::span(kept_corners_).subspan(3 * unclipped_first, 3 * (kept - unclipped_first)));
 }
 
 }  // namespace knurl

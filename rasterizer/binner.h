@@ -50,13 +50,13 @@ class Binner {
  private:
   void ReserveRecords(size_t count);  // room in the arena for count more records
   void SetupAndBin(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c);
-  void SetupAndBinUnclipped();  // the triangles in unclipped_, then empties it
+  void SetupAndBinUnclipped(std::span<const uint32_t> corners);  // three per triangle, none clipped
   void Bin(size_t offset);
   std::vector<ScreenVertex> projected_;
   std::vector<int32_t> fixed_xy_;  // projected_ positions as the triangle filter reads them
   std::vector<uint32_t> outcodes_;
-  std::vector<uint32_t> kept_;  // triangles of an indexed batch past the filter
-  std::vector<uint32_t> unclipped_;  // corners of kept triangles no clip plane cuts, three per triangle
+  std::vector<uint32_t> kept_;          // triangles of an indexed batch past the filter
+  std::vector<uint32_t> kept_corners_;  // and their corners, three per triangle
 
   BinnerConfig config_;
   size_t record_bytes_ = 0;

@@ -37,10 +37,10 @@ HWY_INLINE void GatherPositions(const int32_t* HWY_RESTRICT xy, VI index, VI& x,
 #endif
 }
 
-// Triangles t .. t + lanes - 1, whose indices start at `indices` (lanes <= the vector's): the
-// numbers of those kept go to kept + count; returns the new count.
+// Triangles t .. t + lanes - 1, whose indices start at `indices` (lanes <= the vector's): those
+// kept go to `out` from entry `count` on; returns the new count.
 HWY_INLINE size_t FilterVector(const TriangleFilterInput& in, const uint32_t* HWY_RESTRICT indices, size_t t,
-                               size_t lanes, uint32_t* HWY_RESTRICT kept, size_t count) {
+                               size_t lanes, TriangleFilterOutput& out, size_t count) {
   const hn::ScalableTag<int32_t> di;
   const hn::RebindToUnsigned<decltype(di)> du;
   using VI = hn::Vec<decltype(di)>;
@@ -113,19 +113,28 @@ HWY_INLINE size_t FilterVector(const TriangleFilterInput& in, const uint32_t* HW
     // The kept lanes' numbers one bit at a time: about one lane in ten survives on diced patches,
     // and Highway 1.0's AVX2 Compress copied its 1 KB table onto the stack on every call (a quarter
     // of this function's time on Zen 3).
+    // Their corners too, so that the binner need not read the triangles again (its loads of them
+    // and of their outcodes were half of its loop over the kept ones).
     uint8_t bits[8] = {};
     hn::StoreMaskBits(di, keep, bits);
+    constexpr size_t kMaxLanes = hn::MaxLanes(di);
+    alignas(64) uint32_t corner[3][kMaxLanes];
+    hn::Store(ia, du, corner[0]), hn::Store(ib, du, corner[1]), hn::Store(ic, du, corner[2]);
     for (uint64_t lanes = LoadLaneBits(bits); lanes != 0; lanes &= lanes - 1) {
-      kept[count++] = static_cast<uint32_t>(t + static_cast<size_t>(__builtin_ctzll(lanes)));
+      const size_t i = static_cast<size_t>(__builtin_ctzll(lanes));
+      out.kept[count] = static_cast<uint32_t>(t + i);
+      uint32_t* to = out.corners + 3 * count++;
+      to[0] = corner[0][i], to[1] = corner[1][i], to[2] = corner[2][i];
     }
+    out.unprojected = out.unprojected || !hn::AllFalse(di, hn::And(keep, unprojected));
   }
   return count;
 }
 
-size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT kept) {
+size_t FilterTrianglesImpl(const TriangleFilterInput& in, TriangleFilterOutput& out) {
   const size_t n = hn::Lanes(hn::ScalableTag<int32_t>());
   size_t count = 0, t = 0;
-  for (; t + n <= in.triangle_count; t += n) count = FilterVector(in, in.indices + 3 * t, t, n, kept, count);
+  for (; t + n <= in.triangle_count; t += n) count = FilterVector(in, in.indices + 3 * t, t, n, out, count);
   if (t == in.triangle_count) return count;
   // The last triangles, which fill no whole vector (about half a vector of a patch's hundred or so,
   // kept unfiltered they were a sixth of what setup saw on bench-sphere's adaptive dicing): the
@@ -136,7 +145,7 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, uint32_t* HWY_RESTRICT
   for (size_t i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) last[3 * i + j] = in.indices[3 * (t + std::min(i, lanes - 1)) + j];
   }
-  return FilterVector(in, last, t, lanes, kept, count);
+  return FilterVector(in, last, t, lanes, out, count);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -147,8 +156,8 @@ HWY_AFTER_NAMESPACE();
 namespace knurl {
 HWY_EXPORT(FilterTrianglesImpl);
 
-size_t FilterTriangles(const TriangleFilterInput& in, uint32_t* kept) {
-  return HWY_DYNAMIC_DISPATCH(FilterTrianglesImpl)(in, kept);
+size_t FilterTriangles(const TriangleFilterInput& in, TriangleFilterOutput& out) {
+  return HWY_DYNAMIC_DISPATCH(FilterTrianglesImpl)(in, out);
 }
 
 }  // namespace knurl

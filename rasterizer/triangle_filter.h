@@ -28,10 +28,15 @@ struct TriangleFilterInput {
   CullMode cull;
 };
 
-// Writes the numbers of the triangles to keep, in order, to `kept` (room for triangle_count) and
-// returns how many: every triangle with a kUnprojectedX vertex (the caller clips or
-// rejects it), and of the others all but those setup would reject for the reasons above (and the
-// exceptions above kept).
-size_t FilterTriangles(const TriangleFilterInput& in, uint32_t* kept);
+struct TriangleFilterOutput {
+  uint32_t* kept;     // the kept triangles' numbers, in order (room for triangle_count)
+  uint32_t* corners;  // and their three indices each (room for 3 * triangle_count)
+  bool unprojected = false;  // set: some kept triangle has a kUnprojectedX vertex
+};
+
+// Writes the triangles to keep, in order, to `out` and returns how many: every triangle with a
+// kUnprojectedX vertex (the caller clips or rejects it), and of the others all but those setup
+// would reject for the reasons above (and the exceptions above kept).
+size_t FilterTriangles(const TriangleFilterInput& in, TriangleFilterOutput& out);
 
 }  // namespace knurl

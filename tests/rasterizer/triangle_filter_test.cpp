@@ -75,12 +75,24 @@ Batch RandomBatch(std::mt19937& rng, size_t triangles, double spread, const View
   return b;
 }
 
+// The kept triangles' numbers; checks that the corners written with them are theirs, and whether
+// any has an outcode.
 std::vector<uint32_t> Filter(const Batch& b, const Viewport& viewport, CullMode cull) {
-  std::vector<uint32_t> kept(b.indices.size() / 3);
-  const size_t count =
-      FilterTriangles({b.xy.data(), b.indices.data(), kept.size(), viewport, cull},
-                      kept.data());
+  std::vector<uint32_t> kept(b.indices.size() / 3), corners(b.indices.size());
+  TriangleFilterOutput out{kept.data(), corners.data()};
+  const size_t count = FilterTriangles({b.xy.data(), b.indices.data(), kept.size(), viewport, cull}, out);
   kept.resize(count);
+  size_t wrong_corners = 0;
+  bool unprojected = false;
+  for (size_t k = 0; k < count; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      const uint32_t index = b.indices[3 * kept[k] + j];
+      wrong_corners += corners[3 * k + j] != index;
+      unprojected = unprojected || b.outcodes[index] != 0;
+    }
+  }
+  CHECK(wrong_corners == 0);
+  CHECK(out.unprojected == unprojected);
   return kept;
 }
 
