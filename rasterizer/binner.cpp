@@ -92,9 +92,8 @@ void Binner::AddIndexed(std::span<const ClipVertex> vertices, std::span<const ui
                   {outcodes_.data(), projected_.data(), fixed_xy_.data()});
   const size_t triangle_count = triangles.size() / 3;
   submitted_ += triangle_count;
-  kept_.resize(triangle_count);
   kept_corners_.resize(triangles.size());
-  TriangleFilterOutput filtered{kept_.data(), kept_corners_.data()};
+  TriangleFilterOutput filtered{nullptr, kept_corners_.data()};
   const size_t kept =
       FilterTriangles({fixed_xy_.data(), triangles.data(), triangle_count, config_.viewport, config_.cull}, filtered);
   if (!filtered.unprojected) {  // no plane cuts any: a diced patch in view, the common case

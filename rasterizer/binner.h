@@ -55,8 +55,7 @@ class Binner {
   std::vector<ScreenVertex> projected_;
   std::vector<int32_t> fixed_xy_;  // projected_ positions as the triangle filter reads them
   std::vector<uint32_t> outcodes_;
-  std::vector<uint32_t> kept_;          // triangles of an indexed batch past the filter
-  std::vector<uint32_t> kept_corners_;  // and their corners, three per triangle
+  std::vector<uint32_t> kept_corners_;  // of the triangles of an indexed batch past the filter, three each
 
   BinnerConfig config_;
   size_t record_bytes_ = 0;

@@ -122,7 +122,7 @@ HWY_INLINE size_t FilterVector(const TriangleFilterInput& in, const uint32_t* HW
     hn::Store(ia, du, corner[0]), hn::Store(ib, du, corner[1]), hn::Store(ic, du, corner[2]);
     for (uint64_t lanes = LoadLaneBits(bits); lanes != 0; lanes &= lanes - 1) {
       const size_t i = static_cast<size_t>(__builtin_ctzll(lanes));
-      out.kept[count] = static_cast<uint32_t>(t + i);
+      if (out.kept) out.kept[count] = static_cast<uint32_t>(t + i);
       uint32_t* to = out.corners + 3 * count++;
       to[0] = corner[0][i], to[1] = corner[1][i], to[2] = corner[2][i];
     }
@@ -136,8 +136,8 @@ size_t FilterTrianglesImpl(const TriangleFilterInput& in, TriangleFilterOutput& 
   size_t count = 0, t = 0;
   for (; t + n <= in.triangle_count; t += n) count = FilterVector(in, in.indices + 3 * t, t, n, out, count);
   if (t == in.triangle_count) return count;
-  // The last triangles, which fill no whole vector (about half a vector of a patch's hundred or so,
-  // kept unfiltered they were a sixth of what setup saw on bench-sphere's adaptive dicing): the
+  // The last triangles, which fill no whole vector (about half a vector of a patch's hundred or so:
+  // kept unfiltered, they were a seventh of what setup saw on bench-sphere's adaptive dicing): the
   // lanes past them repeat the last one and are not kept.
   constexpr size_t kMaxLanes = hn::MaxLanes(hn::ScalableTag<int32_t>());
   uint32_t last[3 * kMaxLanes];

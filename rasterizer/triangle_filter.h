@@ -29,7 +29,7 @@ struct TriangleFilterInput {
 };
 
 struct TriangleFilterOutput {
-  uint32_t* kept;     // the kept triangles' numbers, in order (room for triangle_count)
+  uint32_t* kept;     // the kept triangles' numbers, in order (room for triangle_count), or null
   uint32_t* corners;  // and their three indices each (room for 3 * triangle_count)
   bool unprojected = false;  // set: some kept triangle has a kUnprojectedX vertex
 };

@@ -31,6 +31,11 @@ bool PositionLess(const glm::vec3& a, const glm::vec3& b) {
   return a.z < b.z;
 }
 
+glm::vec2 UvAt(const SurfaceVertices& vertices, uint32_t index) {
+  const float* v = vertices.varyings.data() + static_cast<size_t>(index) * kSurfaceVaryingCount;
+  return {v[kVaryingUv], v[kVaryingUv + 1]};
+}
+
 float MaxDisplacementOf(const DisplacementSettings& settings) {
   return std::max(std::fabs(settings.bias), std::fabs(settings.scale + settings.bias));
 }
@@ -101,6 +106,9 @@ DisplacedSurfaceSource::DisplacedSurfaceSource(const SurfaceVertices& vertices, 
     throw std::invalid_argument("displacement: tessellation levels must be in 1..64");
   }
   if (!(settings.dice_rate >= 0.25f)) throw std::invalid_argument("displacement: dice rate below 0.25 px");
+  if (!settings.patch_cones.empty() && settings.patch_cones.size() != triangles.size() / 3) {
+    throw std::invalid_argument("displacement: patch cones do not match the triangle patches");
+  }
   for (uint32_t i : triangles) {
     if (i >= vertices.positions.size()) throw std::invalid_argument("displacement: index out of range");
   }
@@ -637,11 +645,7 @@ PatchCone ConeOf(const SurfaceVertices& vertices, const uint32_t (&c)[3], float 
   if (!(gram > 0.0f)) return cone;
   auto gradient = [&](float x1, float x2) { return ((g22 * x1 - g12 * x2) * e1 + (g11 * x2 - g12 * x1) * e2) / gram; };
   const glm::vec3 grad_b1 = gradient(1.0f, 0.0f), grad_b2 = gradient(0.0f, 1.0f);
-  const auto uv = [&](uint32_t i) {
-    const float* v = vertices.varyings.data() + static_cast<size_t>(i) * kSurfaceVaryingCount;
-    return glm::vec2(v[kVaryingUv], v[kVaryingUv + 1]);
-  };
-  const glm::vec2 d1 = uv(c[1]) - uv(c[0]), d2 = uv(c[2]) - uv(c[0]);
+  const glm::vec2 d1 = UvAt(vertices, c[1]) - UvAt(vertices, c[0]), d2 = UvAt(vertices, c[2]) - UvAt(vertices, c[0]);
   const glm::vec3 grad_u = gradient(d1.x, d2.x), grad_v = gradient(d1.y, d2.y);
   const float l = std::fabs(scale) * height_slope * std::sqrt(glm::dot(grad_u, grad_u) + glm::dot(grad_v, grad_v));
   // X = (nu1 - nu0) grad_b1^T + (nu2 - nu0) grad_b2^T; its normal row and (bounds of) its norms.
@@ -872,10 +876,7 @@ void DisplacedSurfaceSource::DisplaceMicroVertices(bool one_lod, bool surface_no
   }
 }
 
-glm::vec2 DisplacedSurfaceSource::UvOf(uint32_t index) const {
-  const float* v = vertices_.varyings.data() + static_cast<size_t>(index) * kSurfaceVaryingCount;
-  return {v[kVaryingUv], v[kVaryingUv + 1]};
-}
+glm::vec2 DisplacedSurfaceSource::UvOf(uint32_t index) const { return UvAt(vertices_, index); }
 
 float DisplacedSurfaceSource::MicroEdgeLod(float uv_step) const {
   return std::log2(std::max(uv_step * static_cast<float>(height_.Width()), 1.0f));

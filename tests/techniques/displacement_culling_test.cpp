@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <numbers>
 #include <span>
+#include <stdexcept>
 
 #include "rasterizer/frame_buffer.h"
 #include "rasterizer/renderer.h"
@@ -132,6 +133,9 @@ void CheckCulledPatchesHaveNoFrontFaces(const CullCase& c, const Texture& height
   size_t differing = 0;
   for (size_t patch = 0; patch < source.PatchCount(); ++patch) differing += kept_cones.PatchCulled(patch) != source.PatchCulled(patch);
   CHECK(differing == 0);
+  settings.patch_cones = std::span(cones).first(cones.size() - 1);  // not one per patch: refused
+  CHECK_THROWS_AS(DisplacedSurfaceSource(vertices, c.mesh.indices, {}, height, settings, c.view_projection, kSize, kSize),
+                  std::invalid_argument);
   culled = source.BackFaceCulledPatches();
   patches = source.PatchCount();
 }
