@@ -116,7 +116,7 @@ struct SurfaceFunctor {
     const VF lit = p.light.diffuse_only_no_ambient ? n_dot_l : hn::Add(n_dot_l, hn::Set(df, p.light.ambient));
     out.r = hn::Mul(albedo.r, lit), out.g = hn::Mul(albedo.g, lit), out.b = hn::Mul(albedo.b, lit);
     out.a = hn::Set(df, 1.0f);
-    out.nx = n.x, out.ny = n.y, out.nz = n.z, out.u = uv.u, out.v = uv.v;
+    if (p.debug_outputs) out.nx = n.x, out.ny = n.y, out.nz = n.z, out.u = uv.u, out.v = uv.v;
   }
 
   // Batches are shaded in groups where one batch alone waits on its own fetches: relief-exact's
@@ -340,7 +340,7 @@ struct SurfaceFunctor {
                        ? BlinnPhong(p.light, albedo, n.tangent, s.light_t, s.view_t, shadow)
                        : BlinnPhong(p.light, albedo, n.world, s.light_sample.l, s.view, shadow);
     out.r = c.r, out.g = c.g, out.b = c.b, out.a = c.a;
-    out.nx = n.world.x, out.ny = n.world.y, out.nz = n.world.z, out.u = f.u, out.v = f.v;
+    if (p.debug_outputs) out.nx = n.world.x, out.ny = n.world.y, out.nz = n.world.z, out.u = f.u, out.v = f.v;
     if constexpr (kDepthOut) out.depth = DepthOfHit(in, s.position, s.view, s.view_t, f.hit_depth);
   }
 
