@@ -7,7 +7,8 @@
 // Functor contract (statically bound, inlined):
 //   struct F {
 //     static constexpr bool kWritesDepth = false;  // true: depth test after the functor, on out.depth
-//     explicit F(const void* params);
+//     explicit F(const void* params);  // or F(const void* params, OutputChannel output): the
+//                                       // frame's output, to leave out what only debug views read
 //     void operator()(const Fragments& in, FragmentOutput& out) const;
 //   };
 // Functors read varyings through Fragments::Varying only. Partly covered batches are packed quad by
@@ -128,6 +129,16 @@ constexpr size_t GroupBatchesOf() {
     return Functor::kGroupBatches;
   } else {
     return 1;
+  }
+}
+
+// The job's functor, given the frame's output channel where it takes one.
+template <class Functor>
+HWY_INLINE Functor FunctorFor(const TileShadeJob& job) {
+  if constexpr (std::is_constructible_v<Functor, const void*, OutputChannel>) {
+    return Functor(job.params, job.output);
+  } else {
+    return Functor(job.params);
   }
 }
 
@@ -775,7 +786,7 @@ HWY_INLINE bool ShadeInStrips(BatchShader<Functor>& shader, const TileShadeJob& 
 
 template <class Functor>
 void RasterizeTile(const TileShadeJob& job) {
-  const Functor functor(job.params);
+  const Functor functor = FunctorFor<Functor>(job);
   BatchShader<Functor> shader(functor, job);
   const int tile_x1 = job.tile_x0 + job.tile_w - 1;
   const int tile_y1 = job.tile_y0 + job.tile_h - 1;

@@ -382,12 +382,12 @@ HWY_INLINE void ShadeOwnedPixels(const Functor& functor, const TileShadeJob& job
 template <class Functor, class PixelFunctor>
 void RasterizeTileVisibleFirst(const TileShadeJob& job) {
   if (job.triangle_count == 0 || !job.state.depth_test || !job.state.depth_write || Functor::kWritesDepth ||
-      !Functor(job.params).ShadesPixelsAlone() || !SmallTriangles(job) ||
+      !FunctorFor<Functor>(job).ShadesPixelsAlone() || !SmallTriangles(job) ||
       reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count < Functor::kDerivativeVarying + 2) {
     RasterizeTile<Functor>(job);
     return;
   }
-  const PixelFunctor functor(job.params);
+  const PixelFunctor functor = FunctorFor<PixelFunctor>(job);
   Owners owners;
   const int varying_count = reinterpret_cast<const TriangleSetup*>(job.arena + job.triangles[0])->varying_count;
   const size_t record_bytes = TriangleSetupBytes(varying_count);

@@ -82,9 +82,6 @@ SceneRenderer::SceneRenderer(const Scene& scene, const RenderSettings& settings)
     draw->vertices = BuildSurfaceVertices(*object.mesh, object.model);
     draw->params = object.material.params;
     draw->params.light = scene.light;
-    // The debug views' outputs only for those views (bench-wall T 0.979x, bench-sphere T 0.986x at
-    // 2 threads: five vector stores per batch into the grouped batches' places).
-    draw->params.debug_outputs = settings.output == OutputChannel::kNormal || settings.output == OutputChannel::kUv;
     draw->params.object_to_world = glm::mat3(object.model);
     // Micro-vertices of displacement carry the 12-float layout; plain texturing has no tangent frame.
     if (draw->technique == Technique::kDisplacement || draw->technique == Technique::kTexture) {

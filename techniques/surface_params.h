@@ -115,9 +115,6 @@ struct SurfaceParams {
   float shadow_softness = 4.0f;
   bool discard_outside_uv = false;  // silhouettes on non-tiling surfaces
   bool write_depth = false;         // relief/pom: depth of the found intersection
-  // The shading normal and final uv for the `normal` and `uv` debug views (FragmentOutput): a
-  // caller drawing colour or depth only may leave them out.
-  bool debug_outputs = true;
   glm::mat4 view_projection{1.0f};  // for depth out
   ShadowMapView shadow_map;         // depth == nullptr: no shadow map
 };
